@@ -73,6 +73,8 @@ const struct key_spec config_keys[] = {
      "monaghan = 8 sum eta_ij (u_ij.r_ij)/r^2 grad W V (model.md §3.3)"},
     {"numerics.shifting", KEY_BOOL, "true", U, U, NULL, "", 0, "particle shifting (model.md §3.6)"},
     {"numerics.shifting_surface", KEY_BOOL, "true", U, U, NULL, "", 0, "free-surface treatment of the shifting"},
+    {"numerics.surface_shift", KEY_STRING, "\"zero\"", U, U, "zero|tangential", "", 0,
+     "shifting of a free-surface particle (lambda < fs_lambda_surface): zero (model.md §3.6) or its tangential part"},
     {"numerics.shift_r", KEY_REAL, "0.2", 0, 10, NULL, "-", 0, "R of the shifting anti-clumping term"},
     {"numerics.shift_n", KEY_REAL, "4.0", 0, 16, NULL, "-", 0, "n of the shifting anti-clumping term"},
     {"numerics.shift_umax", KEY_REAL, "0.0", 0, 1e3, NULL, "m/s", 0, "U_max of the shifting; 0: the largest particle speed"},

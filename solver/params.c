@@ -239,6 +239,9 @@ int params_from_cfg(const struct cfg *c, struct params *p, struct cfg_error *err
     p->viscous_form = strcmp(s, "monaghan") == 0 ? VISCOUS_MONAGHAN : VISCOUS_MORRIS;
     GET_BOOL("numerics.shifting", p->shifting);
     GET_BOOL("numerics.shifting_surface", p->shifting_surface);
+    if (get_string(c, "numerics.surface_shift", &s, err))
+        return -1;
+    p->surface_shift_tangential = strcmp(s, "tangential") == 0;
     GET_REAL("numerics.shift_r", p->shift_r);
     GET_REAL("numerics.shift_n", p->shift_n);
     GET_REAL("numerics.shift_umax", p->shift_umax);

@@ -91,6 +91,7 @@ struct params {
     enum viscous_form viscous_form; /* pairwise Laplacian of the viscous term (sph.h) */
     int shifting;                /* particle shifting on/off */
     int shifting_surface;        /* free-surface treatment of the shifting on/off */
+    int surface_shift_tangential; /* a free-surface particle keeps the tangential part of its shift (sph.c) */
     double shift_r, shift_n;     /* R, n of the anti-clumping term */
     double shift_umax;           /* U_max of the shifting, m/s; 0: largest particle speed */
     double fs_lambda_surface;    /* lambda below which a particle is on the free surface */

@@ -175,7 +175,7 @@ void sph_gradients(struct sim *s, double u_max, int strain)
                 sy *= shift_cap / mag;
             }
             if (par->shifting_surface) {
-                if (lam < par->fs_lambda_surface) {
+                if (lam < par->fs_lambda_surface && !par->surface_shift_tangential) {
                     sx = sy = 0.0;
                 } else if (lam <= par->fs_lambda_inner) {
                     /* outward normal n = -L sum grad W V */

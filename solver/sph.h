@@ -14,6 +14,12 @@
  *   du*_i    = -U_max 2h sum_j [1 + R (W_ij / W(dx))^n] grad_i W_ij V_j, |du*| <= U_max/2
  *   du_i     = 0 (lambda < fs_lambda_surface), (I - n n) du* (lambda in the band and du*.n >= 0),
  *              du* otherwise  (shifting with free-surface treatment, Sun et al. 2017)
+ *              numerics.surface_shift = tangential: a particle with lambda < fs_lambda_surface
+ *              is treated as one in the band (its shift's tangential part, or all of it when
+ *              it points inward), as in the shifting of Lind et al. 2012 (JCP 231, 1499-1523)
+ *              along the free surface. Why: a sheet one to three particles thick is all
+ *              surface, never shifted under the default, and clumps (docs/validation.md,
+ *              stability map); the tangential part spreads it without moving the surface.
  *
  * Pass 2, sph_rates():
  *   drho_i/dt = -rho_i sum_j [(u_j + du_j) - (u_i + du_i)] . grad_i W_ij V_j

@@ -65,6 +65,24 @@ t_dambreak_water() {
                   exit !(rows == n && bad == 0 && last > 0.1) }'
 }
 
+t_surface_shift() {
+    # the surge of the water dam break (a/20, t = 0.3 s, the stability map's scene) is a
+    # sheet a few particles thick, all of them on the free surface: with the shifting of
+    # model.md (zero there) 4.2 % of its particles end with a neighbour closer than
+    # 0.5 dx (measured); with numerics.surface_shift = tangential the tangential part of
+    # the shift is kept there too, and the sheet stays free of clumps (held to 1 %)
+    local m line rc=0 cf
+    for m in zero tangential; do
+        solve configs/dambreak_water.cfg --out "$OUT/surface_shift_$m" --dx 0.0028575 --until 0.3 \
+            --set output.interval=0 --set numerics.surface_shift=$m || return 1
+        line=$("$TESTBIN/run_quality" "$OUT/surface_shift_$m/final.h5") || return 1
+        cf=$(echo "$line" | awk '{ for (i = 1; i < NF; i++) if ($i == "clumped") print $(i + 1) }')
+        echo "  surface_shift = $m: clumped fraction $cf ($line)"
+        [ "$m" = tangential ] && ! awk -v c="$cf" 'BEGIN { exit !(c < 0.01) }' && { echo "  above 0.01  FAIL"; rc=1; }
+    done
+    return $rc
+}
+
 t_threads() {
     # a short flume run gives the same bytes with 1 and 2 threads, for both integrators
     local rc=0
@@ -150,7 +168,7 @@ t_post_study() { tests/post_study.sh "$BIN" "$OUT/post" study "$TESTBIN"; }
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
 ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian poiseuille_bingham poiseuille_hb
-     dambreak_water threads restart_kill restart_term restart_damaged restart_config restart_diskfull
+     dambreak_water surface_shift threads restart_kill restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
      post_uncertainty gci)
 

@@ -10,7 +10,9 @@
 #   make validate-poiseuille   convergence of the three Poiseuille flows (reports/validation/)
 #   make stability-map   where the scheme fails: variants x 3 scenes, classified (reports/validation/)
 #   make validate-dambreak   Bingham block (cut-off, resolution) and Martin & Moyce (reports/validation/)
-#   make validate-flume  the flume metrics at three resolutions: observed order, GCI (reports/validation/)
+#   make validate-flume  the flume metrics at four resolutions: observed order, GCI; I25-H2 also with the
+#                        tangential surface shift (reports/validation/)
+#   make split-accuracy  the split integrator at four time steps against RK4, I25-H2 at 5 mm (reports/validation/)
 #   make chart           speed against accuracy, flume and Bingham dam break (reports/validation/)
 #   make sweep [PRESET=quick|paper]   the test program (configs/test_program.cfg):
 #                        build, init, run; run it again after any interruption to resume
@@ -80,7 +82,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench clean docs catalogue validate-poiseuille validate-dambreak validate-flume chart stability-map sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench clean docs catalogue validate-poiseuille validate-dambreak validate-flume split-accuracy chart stability-map sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -197,10 +199,15 @@ validate-dambreak: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_dambreak.sh
 
 validate-flume: all
-	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_flume.sh
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_flume.sh conv_flume
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_flume.sh conv_flume_tshift
 
 # the chart needs the runs of validate-dambreak and validate-flume (it runs them
 # first when they are missing: resumable) and its own variants (configs/chart_flume.cfg)
+# issue 6: the split integrator's time-step sequence against RK4 (configs/acc_split.cfg)
+split-accuracy: all
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/split_accuracy.sh
+
 chart: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/chart.sh
 

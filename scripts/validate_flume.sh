@@ -26,8 +26,11 @@
 set -eu
 cd "$(dirname "$0")/.."
 . scripts/validation_lib.sh
-S=conv_flume
+# STUDY (argument, default conv_flume): conv_flume_tshift is I25-H2 alone with the
+# tangential surface shift (its own section, flume_tshift)
+S=${1:-conv_flume}
 DB=$RESULTS/$S.db
+SEC=flume${S#conv_flume}; SEC=${SEC/_/-}
 
 run_study $S
 post_flags=(--no-figures --quiet --reports "$REPORT/$S" --tables "$RESULTS/$S" --uncertainty none)
@@ -75,10 +78,16 @@ sqlite3 -separator ' ' "$DB" "SELECT metric, kind, f3, f2, f1, convergence, COAL
 awk '{ printf "| %s | %s | %.1f | %s |\n", $3, $1, 1000 * $2, $4 }' "$T/cases" >"$T/walls"
 
 {
-    echo "<!-- flume:begin (scripts/validate_flume.sh writes this section) -->"
-    echo "## Flume convergence"
-    echo
-    echo "I25 (free flow), I25-H0 (closed) and I25-H2 (2 cm outlet) at the resolutions below"
+    echo "<!-- $SEC:begin (scripts/validate_flume.sh writes this section) -->"
+    if [ "$S" = conv_flume ]; then
+        echo "## Flume convergence"
+        echo
+        echo "I25 (free flow), I25-H0 (closed) and I25-H2 (2 cm outlet) at the resolutions below"
+    else
+        echo "## Flume convergence: $S"
+        echo
+        echo "$(sed -n 's/^description = "\(.*\)";$/\1/p' "configs/$S.cfg"), at the resolutions below"
+    fi
     echo "(ratio 1.5; configs/$S.cfg, split integrator at cfl 1.5; database \`$DB\`, table \`gci\`);"
     echo "the GCI uses the finest three levels (every level's metrics: table \`metrics\`)."
     echo "Observed order p and Roache's grid convergence index of the finest level (safety factor"
@@ -99,8 +108,8 @@ awk '{ printf "| %s | %s | %.1f | %s |\n", $3, $1, 1000 * $2, $4 }' "$T/cases" >
     echo "Discussion: docs/validation.md. Regenerate: \`make validate-flume\`."
     echo
     echo "(generated $(date -u +%Y-%m-%d) by $(git describe --always --dirty 2>/dev/null || echo unknown))"
-    echo "<!-- flume:end -->"
+    echo "<!-- $SEC:end -->"
 } >"$T/section"
-report_section flume "$T/section" "$REPORT/report.md"
+report_section "$SEC" "$T/section" "$REPORT/report.md"
 cat "$T/table"
 echo "validate_flume: table gci in $DB; $REPORT/report.md"

@@ -122,8 +122,12 @@ void sim_free(struct sim *s);
  * later (a blow-up). After each step, a fluid particle found inside a solid box is
  * mirrored about the face nearest to it (the one it just crossed: a particle moves a
  * small fraction of dx per step) and the part of its velocity into the wall is removed (an inelastic
- * contact). It acts on no particle in a well-resolved flow; the count of particles it
- * moved is in timing.txt. */
+ * contact). The count of particles it moved is in timing.txt. Most of that count is
+ * not flow through a wall: in I25-H2 at dx = 5 mm (RK4, t <= 1.1 s) 180,197 of 180,477
+ * clamps were a few particles of the film left on the back wall, sitting on its face
+ * (depth ~1e-10 m, moved back by as much every step; the ghosts' hydrostatic increment
+ * is negative there, as gravity points away from that wall), 171 the bed, 109 the
+ * barrier. */
 enum sim_status sim_step(struct sim *s, double t_stop);
 
 /* Equation of state, model.md §3.1. */

@@ -14,13 +14,16 @@
 #   pass, viscous sub-steps, integration
 # Table 2: 2-thread speed-up, and the cost per particle-step relative to ~4k.
 #
-# Environment: BENCH_STEPS (default 40), BENCH_DX ("0.005 0.0025 0.00125": 4k, 16k,
-# 64k fluid particles), BENCH_INTEGRATORS ("rk4 rk4_rkl2"), BENCH_THREADS ("1 2").
+# Environment: BENCH_STEPS (default 40), BENCH_DX ("0.005 0.0025 0.00215 0.00125": 4k, 16k,
+# 22k (29.5k with its ghosts: the size of issue 6's throughput target),
+# 64k fluid particles), BENCH_INTEGRATORS ("rk4 rk4_rkl2"), BENCH_THREADS ("1 2"),
+# BENCH_REPEAT (3: each row is the fastest of that many identical runs).
 set -eu
 cd "$(dirname "$0")/.."
 BIN=${BIN:-bin}
 STEPS=${BENCH_STEPS:-40}
-DXS=${BENCH_DX:-0.005 0.0025 0.00125}
+REPEAT=${BENCH_REPEAT:-3}
+DXS=${BENCH_DX:-0.005 0.0025 0.00215 0.00125}
 INTEGRATORS=${BENCH_INTEGRATORS:-rk4 rk4_rkl2}
 THREADS=${BENCH_THREADS:-1 2}
 OUT=$(mktemp -d /tmp/dfsph-bench.XXXXXX)
@@ -31,9 +34,18 @@ printf '%-9s %-8s %3s %7s %6s %6s %7s %13s %12s %11s %5s %5s %5s %5s %5s %5s\n' 
 for integ in $INTEGRATORS; do
     for dx in $DXS; do
         for th in $THREADS; do
+            # the fastest of REPEAT runs: on a shared (virtual) machine the others are
+            # slowed by neighbours, never sped up (the runs are identical otherwise)
             d="$OUT/$integ-$dx-$th"
-            "$BIN/dfsph-solve" configs/flume.cfg --out "$d" --dx "$dx" --steps "$STEPS" --threads "$th" \
-                --set numerics.integrator="$integ" --set output.interval=0 --quiet
+            for r in $(seq "$REPEAT"); do
+                "$BIN/dfsph-solve" configs/flume.cfg --out "$d.$r" --dx "$dx" --steps "$STEPS" --threads "$th" \
+                    --set numerics.integrator="$integ" --set output.interval=0 --quiet
+                if [ ! -d "$d" ] || [ "$(awk '$1 == "wall" { print ($2 < w) }' w="$(awk '$1 == "wall" { print $2 }' "$d/timing.txt")" "$d.$r/timing.txt")" = 1 ]; then
+                    rm -rf "$d"; mv "$d.$r" "$d"
+                else
+                    rm -rf "$d.$r"
+                fi
+            done
             awk -v integ="$integ" -v dx="$dx" -v th="$th" '{v[$1]=$2} END {
                 w=v["wall"]; n=v["fluid"]+v["ghosts"]; ps=v["fluid"]*v["steps"];
                 printf "%-9s %-8s %3d %7d %6d %6d %7.2f %13.3g %12.3g %11.3f %5.1f %5.1f %5.1f %5.1f %5.1f %5.1f\n",
@@ -51,4 +63,4 @@ awk '{ key=$1" "$2; us[key" "$3]=$10; if (!($1 in first)) first[$1]=$2; order[++
              s = (us[k" 2"] > 0 && us[k" 1"] > 0) ? sprintf("%.2fx", us[k" 1"]/us[k" 2"]) : "-";
              r1 = us[a[1]" "first[a[1]]" 1"]; rel = (r1 > 0 && us[k" 1"] > 0) ? sprintf("%.2f", us[k" 1"]/r1) : "-";
              printf "  %-9s dx %-8s speed-up %-7s cost/particle-step (1 thread) x %s\n", a[1], a[2], s, rel } }' "$OUT/table"
-echo "($(nproc) cores, $(git describe --always --dirty 2>/dev/null || echo unknown), $STEPS steps from the release)"
+echo "($(nproc) cores, $(git describe --always --dirty 2>/dev/null || echo unknown), $STEPS steps from the release, fastest of $REPEAT runs)"

@@ -202,12 +202,12 @@ validate-flume: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_flume.sh conv_flume
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_flume.sh conv_flume_tshift
 
-# the chart needs the runs of validate-dambreak and validate-flume (it runs them
-# first when they are missing: resumable) and its own variants (configs/chart_flume.cfg)
 # issue 6: the split integrator's time-step sequence against RK4 (configs/acc_split.cfg)
 split-accuracy: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/split_accuracy.sh
 
+# the chart needs the runs of validate-dambreak and validate-flume (it runs them
+# first when they are missing: resumable) and its own variants (configs/chart_flume.cfg)
 chart: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/chart.sh
 

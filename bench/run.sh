@@ -29,6 +29,7 @@ THREADS=${BENCH_THREADS:-1 2}
 OUT=$(mktemp -d /tmp/dfsph-bench.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
 
+wall() { awk '$1 == "wall" { print $2 }' "$1/timing.txt"; }
 printf '%-9s %-8s %3s %7s %6s %6s %7s %13s %12s %11s %5s %5s %5s %5s %5s %5s\n' integrator dx thr fluid ghosts \
     evals wall_s stage_evals/s part_steps/s us/pstep nbr% bnd% grad% rate% visc% intg%
 for integ in $INTEGRATORS; do
@@ -40,7 +41,7 @@ for integ in $INTEGRATORS; do
             for r in $(seq "$REPEAT"); do
                 "$BIN/dfsph-solve" configs/flume.cfg --out "$d.$r" --dx "$dx" --steps "$STEPS" --threads "$th" \
                     --set numerics.integrator="$integ" --set output.interval=0 --quiet
-                if [ ! -d "$d" ] || [ "$(awk '$1 == "wall" { print ($2 < w) }' w="$(awk '$1 == "wall" { print $2 }' "$d/timing.txt")" "$d.$r/timing.txt")" = 1 ]; then
+                if [ ! -d "$d" ] || awk -v a="$(wall "$d.$r")" -v b="$(wall "$d")" 'BEGIN { exit !(a < b) }'; then
                     rm -rf "$d"; mv "$d.$r" "$d"
                 else
                     rm -rf "$d.$r"

@@ -27,7 +27,7 @@ set -eu
 cd "$(dirname "$0")/.."
 . scripts/validation_lib.sh
 # STUDY (argument, default conv_flume): conv_flume_tshift is I25-H2 alone with the
-# tangential surface shift (its own section, flume_tshift)
+# tangential surface shift (its own section of the report, flume-tshift)
 S=${1:-conv_flume}
 DB=$RESULTS/$S.db
 SEC=flume${S#conv_flume}; SEC=${SEC/_/-}

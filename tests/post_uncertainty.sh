@@ -25,7 +25,6 @@ POST="$BIN/dfsph-post"
 mkdir -p "$OUT"
 fail=0
 
-
 S=$OUT/study
 rm -rf "$S"
 mkdir -p "$S/results/unc" "$S/cfg"

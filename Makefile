@@ -12,7 +12,7 @@
 #   make validate-dambreak   Bingham block (cut-off, resolution) and Martin & Moyce (reports/validation/)
 #   make validate-flume  the flume metrics at four resolutions: observed order, GCI; I25-H2 also with the
 #                        tangential surface shift (reports/validation/)
-#   make split-accuracy  the split integrator at four time steps against RK4, I25-H2 at 5 mm (reports/validation/)
+#   make split-accuracy  the two split integrators at their time steps against RK4, I25-H2 at 5 mm (reports/validation/)
 #   make chart           speed against accuracy, flume and Bingham dam break (reports/validation/)
 #   make sweep [PRESET=quick|paper]   the test program (configs/test_program.cfg):
 #                        build, init, run; run it again after any interruption to resume

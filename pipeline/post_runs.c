@@ -68,7 +68,7 @@ int post_case_resolve(struct post_case *c, const char *config_text, const char *
              "dx = %g m, h/dx = %g, integrator %s, cs = %g m/s, rho0 = %g kg/m^3, %s tau_y = %g Pa, K = %g Pa s^n, "
              "n = %g, gamma_dot_c = %g 1/s, delta = %g, shifting %s, time.end = %g s, monitors every %g s, "
              "snapshots every %g s, outflow at x = %g m",
-             p->dx, p->h_over_dx, p->integrator == INTEGRATOR_RK4 ? "rk4" : "rk4_rkl2", p->cs, p->rho0,
+             p->dx, p->h_over_dx, integrator_name[p->integrator], p->cs, p->rho0,
              p->rheo.model == RHEO_NEWTONIAN ? "Newtonian" : "Herschel-Bulkley", p->rheo.tau_y, p->rheo.k, p->rheo.n,
              p->rheo.gamma_dot_c, p->delta, p->shifting ? "on" : "off", p->t_end, p->monitor_interval,
              p->output_interval, p->outflow_x);

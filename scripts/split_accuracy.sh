@@ -5,22 +5,52 @@
 # dfsph-post measures Hj, Qp and the retained fraction at the end (RE at t = 1 s; EB
 # needs a free-flow run and is left out); the table gives each relative to the RK4
 # run, and the twin's difference is the round-off band any 2 % claim must clear.
+# The leapfrog split integrator (leapfrog_rkl2) at cfl 0.5, 1 and 1.25 is a second
+# study on the same case (configs/acc_leapfrog.cfg) against the same RK4 run; it
+# repeats split_cfl1.5 with the current binary, and the script checks that this run's
+# monitors are the same bits as acc_split's (else the reference does not stand for the
+# current binary, and the script says so).
 # Writes the section "split" of reports/validation/report.md and prints the table.
 set -eu
 cd "$(dirname "$0")/.."
 . scripts/validation_lib.sh
 S=acc_split
+L=acc_leapfrog
 DB=$RESULTS/$S.db
-run_study $S
-"$BIN/dfsph-post" "$DB" --no-figures --quiet --reports "$REPORT/$S" --tables "$RESULTS/$S" --uncertainty none
-
 T=$(mktemp -d /tmp/dfsph-split.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-sqlite3 -separator ' ' "$DB" "SELECT pc.case_id, printf('%.0f', pc.wall_s), COALESCE(m.hj_m, 'nan'),
-    COALESCE(m.qp_m2_s, 'nan'), COALESCE(m.re_pct, 'nan') FROM post_cases pc JOIN metrics m ON m.case_id = pc.case_id
-    WHERE pc.status = 'done' ORDER BY pc.rowid" >"$T/cases"
+for st in $S $L; do
+    # a leapfrog case may blow up (cfl 1.25 is marginal): exit 4 is a result here, listed below
+    if [ $st = $L ]; then run_study $st 4; else run_study $st; fi
+    "$BIN/dfsph-post" "$RESULTS/$st.db" --no-figures --quiet --reports "$REPORT/$st" --tables "$RESULTS/$st" \
+        --uncertainty none
+    # the leapfrog study's split_cfl1.5 stands in the table as acc_split's (the bridge)
+    sqlite3 -separator ' ' "$RESULTS/$st.db" "SELECT pc.case_id, printf('%.0f', pc.wall_s), COALESCE(m.hj_m, 'nan'),
+        COALESCE(m.qp_m2_s, 'nan'), COALESCE(m.re_pct, 'nan') FROM post_cases pc JOIN metrics m ON m.case_id = pc.case_id
+        WHERE pc.status = 'done' ORDER BY pc.rowid" | awk -v st=$st '!(st == "'$L'" && $1 == "split_cfl1.5")' >>"$T/cases"
+done
 grep -q '^rk4 ' "$T/cases" || { cat "$T/cases"; echo "split_accuracy: no finished rk4 case in $DB"; exit 1; }
-steps() { awk '$1 == "steps" { print $2 }' "$RESULTS/$S/$1/timing.txt" 2>/dev/null || echo "-"; }
+bridge="the bridge run split_cfl1.5 of $L is missing"
+if [ -f "$RESULTS/$L/split_cfl1.5/monitors.h5" ] && [ -f "$RESULTS/$S/split_cfl1.5/monitors.h5" ]; then
+    same=1
+    # every object of monitors.h5 (the root's attributes name the binary, which differs)
+    for o in $(h5ls "$RESULTS/$S/split_cfl1.5/monitors.h5" | awk '{ print $1 }'); do
+        h5diff -q "$RESULTS/$S/split_cfl1.5/monitors.h5" "$RESULTS/$L/split_cfl1.5/monitors.h5" "/$o" "/$o" || same=0
+    done
+    if [ $same = 1 ] && h5diff -q "$RESULTS/$S/split_cfl1.5/final.h5" "$RESULTS/$L/split_cfl1.5/final.h5" /particles /particles; then
+        bridge="split_cfl1.5 rerun with the binary of $L: monitors and final particles the same bits as in $S"
+    else
+        bridge="WARNING: split_cfl1.5 of $L differs from $S's: the RK4 reference was made by another arithmetic"
+    fi
+fi
+echo "split_accuracy: $bridge"
+steps() {
+    local d
+    for d in "$RESULTS/$S/$1" "$RESULTS/$L/$1"; do
+        [ -f "$d/timing.txt" ] && { awk '$1 == "steps" { print $2 }' "$d/timing.txt"; return; }
+    done
+    echo "-"
+}
 while read -r id _; do echo "$id $(steps "$id")"; done <"$T/cases" >"$T/steps"
 awk 'NR == FNR { st[$1] = $2; next }
      { L[FNR] = $0 } $1 == "rk4" { h = $3; q = $4; r = $5 }
@@ -31,7 +61,8 @@ awk 'NR == FNR { st[$1] = $2; next }
     echo "<!-- split:begin (scripts/split_accuracy.sh writes this section) -->"
     echo "## The split integrator against RK4 (issue 6)"
     echo
-    echo "I25-H2 at dx = 5 mm to t = 1 s (configs/$S.cfg; database \`$DB\`), 1 thread per run."
+    echo "I25-H2 at dx = 5 mm to t = 1 s (configs/$S.cfg and configs/$L.cfg; databases \`$DB\`,"
+    echo "\`$RESULTS/$L.db\`), 1 thread per run, two runs at a time. $bridge."
     echo "Hj and Qp by dfsph-post's definitions; the retained fraction at t = 1 s (RE's"
     echo "definition, read before the end of the outflow). Differences relative to the RK4 run;"
     echo "rk4_twin is RK4 with the neighbour sort every 51 steps instead of 50 (round-off only)."
@@ -39,6 +70,8 @@ awk 'NR == FNR { st[$1] = $2; next }
     echo "| case | wall s | steps | Hj (m) | Hj vs RK4 | Qp (m²/s) | Qp vs RK4 | retained (%) | vs RK4 |"
     echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
     cat "$T/table"
+    sqlite3 -separator ' ' "$RESULTS/$L.db" "SELECT id, error FROM cases WHERE status = 'failed'" |
+        sed -E 's/^([^ ]+) .*blew up: (.*) at \(.* (at t = [0-9.]+ s).*/| \1 | blew up: \2, \3 |/'
     echo
     echo "Discussion: docs/performance.md. Regenerate: \`make split-accuracy\`."
     echo "(generated $(date -u +%Y-%m-%d) by $(git describe --always --dirty 2>/dev/null || echo unknown))"

@@ -7,7 +7,8 @@
 # delta-diffusion; no shifting; shifting without its free-surface treatment; the
 # time-step constants x1.5, x2, x3; the sound speed 5x and 20x the largest flow
 # speed (10x is the full scheme); gamma_dot_c over its range (the flume); h/dx 1.3,
-# 1.5, 1.7 (2.0 is the full scheme).
+# 1.5, 1.7 (2.0 is the full scheme); the tangential surface shift; the leapfrog split
+# integrator at cfl 1 and 1.5.
 #
 # Every run is classified from measured quantities, with levels fixed before any
 # run was made:

@@ -66,7 +66,7 @@ static uint64_t state_checksum(const struct particles *pt, const struct ckpt_sca
     struct fnv f = {14695981039346656037ULL};
     if (ist) {
         /* in name order, so that a reader that lists them from the file agrees */
-        int order[8];
+        int order[INTEGRATOR_MAX_ARRAYS > INTEGRATOR_MAX_SCALARS ? INTEGRATOR_MAX_ARRAYS : INTEGRATOR_MAX_SCALARS];
         for (int pass = 0; pass < 2; pass++) {
             int cnt = pass == 0 ? ist->n_arrays : ist->n_scalars;
             const char *const *names = pass == 0 ? ist->array_name : ist->scalar_name;
@@ -376,25 +376,25 @@ static int read_scalars(hid_t f, struct ckpt_scalars *sc, char *msg, size_t n)
 }
 
 /* The integrator state as stored, without knowing the integrator: the arrays
- * (up to 4) and scalars (up to 8) of /integrator, with their names; the checksum
- * takes them in name order. */
+ * (up to INTEGRATOR_MAX_ARRAYS) and scalars (up to INTEGRATOR_MAX_SCALARS) of
+ * /integrator, with their names; the checksum takes them in name order. */
 struct stored_state {
     struct integrator_state *ist;
     double **arr;
     double *scal;
-    char (*names)[64]; /* 12 names; the caller's, since ist points into them */
+    char (*names)[64]; /* array names, then scalar names; the caller's, since ist points into them */
 };
 
 static herr_t stored_attr_cb(hid_t loc, const char *name, const H5A_info_t *info, void *op)
 {
     (void)info;
     struct stored_state *ss = op;
-    if (ss->ist->n_scalars >= 8)
+    if (ss->ist->n_scalars >= INTEGRATOR_MAX_SCALARS)
         return 1;
     int k = ss->ist->n_scalars++;
     ss->ist->scalar[k] = &ss->scal[k];
-    snprintf(ss->names[4 + k], sizeof ss->names[0], "%s", name);
-    ss->ist->scalar_name[k] = ss->names[4 + k];
+    snprintf(ss->names[INTEGRATOR_MAX_ARRAYS + k], sizeof ss->names[0], "%s", name);
+    ss->ist->scalar_name[k] = ss->names[INTEGRATOR_MAX_ARRAYS + k];
     return io_get_attr_double(loc, name, &ss->scal[k]) == 0 ? 0 : -1;
 }
 
@@ -402,7 +402,7 @@ static herr_t stored_ds_cb(hid_t loc, const char *name, const H5L_info_t *info, 
 {
     (void)info;
     struct stored_state *ss = op;
-    if (ss->ist->n_arrays >= 4)
+    if (ss->ist->n_arrays >= INTEGRATOR_MAX_ARRAYS)
         return 1;
     hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
     if (d < 0)
@@ -425,7 +425,7 @@ static herr_t stored_ds_cb(hid_t loc, const char *name, const H5L_info_t *info, 
 }
 
 static int read_stored_integrator_state(hid_t f, struct integrator_state *ist, double **arr, double *scal,
-                                        char names[12][64])
+                                        char names[INTEGRATOR_MAX_ARRAYS + INTEGRATOR_MAX_SCALARS][64])
 {
     if (H5Lexists(f, "integrator", H5P_DEFAULT) <= 0)
         return 0;
@@ -483,8 +483,8 @@ int checkpoint_check_file(const char *path, char *msg, size_t n)
         tmp.pt.n = (int)sc.n_fluid;
         long long stored;
         struct integrator_state ist;
-        double *arr[4] = {NULL, NULL, NULL, NULL}, scal[8];
-        char names[12][64];
+        double *arr[INTEGRATOR_MAX_ARRAYS] = {NULL}, scal[INTEGRATOR_MAX_SCALARS];
+        char names[INTEGRATOR_MAX_ARRAYS + INTEGRATOR_MAX_SCALARS][64];
         memset(&ist, 0, sizeof ist);
         if (io_read_fields(f, "particles", &tmp, msg, n) != 0)
             rc = -1;
@@ -496,7 +496,7 @@ int checkpoint_check_file(const char *path, char *msg, size_t n)
             snprintf(msg, n, "state checksum mismatch");
             rc = -1;
         }
-        for (int a = 0; a < 4; a++)
+        for (int a = 0; a < INTEGRATOR_MAX_ARRAYS; a++)
             free(arr[a]);
         particles_free(&tmp.pt);
     }

@@ -228,8 +228,17 @@ static void viscous_substep(struct sim *s, double tau)
     memcpy(y0u, s->pt.u + g, (size_t)nf * sizeof(double));
     memcpy(y0v, s->pt.v + g, (size_t)nf * sizeof(double));
     boundary_update_velocity(s);
-    if (s->par.viscous_form == VISCOUS_MORRIS)
+    /* the second half-step of a step and the first of the next one meet at the same
+     * positions, volumes and viscosities: their matrix (and Gershgorin bounds) is the
+     * same bits, built once; a sort, the outflow, a clamp or a new evaluation rebuild it */
+    struct visc_matrix *vm = &s->vm;
+    if (s->par.viscous_form == VISCOUS_MORRIS &&
+        !(vm->built && vm->built_version == s->state_version && vm->built_evals == s->n_evals)) {
         sph_viscous_build(s);
+        vm->built = 1;
+        vm->built_version = s->state_version;
+        vm->built_evals = s->n_evals;
+    }
     viscous_rate(s, l0u, l0v);
     double lam = 0.0;
     for (int k = 0; k < nf; k++)
@@ -320,16 +329,138 @@ static void rk4_rkl2_step(struct sim *s, double t_stop)
     finish_step(s, dt, t_stop);
 }
 
+/* The rates of the last evaluation that the next leapfrog step starts from. */
+static void leapfrog_keep_rates(struct sim *s)
+{
+    struct integ *w = s->integ;
+    const int g = s->pt.n_ghost, nf = s->pt.n_fluid;
+    double *fu = s->pt.fu + g, *fv = s->pt.fv + g, *fr = s->pt.frho + g;
+    const double *du = s->k.du, *dv = s->k.dv, *dr = s->k.drho, *dd = s->k.ddiv;
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < nf; k++) {
+        fu[k] = du[k];
+        fv[k] = dv[k];
+        fr[k] = dr[k] - dd[k];
+    }
+    w->lag_umax = s->stats.umax;
+    w->lag_amax = s->stats.amax;
+    w->have_lag = 1;
+}
+
+/* u += c F (fluid), with F the carried acceleration */
+static void leapfrog_kick(struct sim *s, double c)
+{
+    const int g = s->pt.n_ghost, nf = s->pt.n_fluid;
+    double *u = s->pt.u + g, *v = s->pt.v + g;
+    const double *fu = s->pt.fu + g, *fv = s->pt.fv + g;
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < nf; k++) {
+        u[k] += c * fu[k];
+        v[k] += c * fv[k];
+    }
+}
+
+/*
+ * Strang splitting as rk4_rkl2, the inviscid part by kick-drift-kick leapfrog with
+ * one evaluation per step. With q = (r, rho) and the velocity u:
+ *   u^{n+1/2} = u^n + dt/2 F^n
+ *   rho^{n+1} = rho^n + dt [Dr^n + Du(r^n, u^{n+1/2})],  r^{n+1} = r^n + dt (u^{n+1/2} + du^n)
+ *   F^{n+1}, Dr^{n+1}, du^{n+1} from one evaluation at (r^{n+1}, rho^{n+1}, u^{n+1/2} + dt/2 F^n)
+ *   u^{n+1} = u^{n+1/2} + dt/2 F^{n+1}
+ * F is the acceleration (pressure, shifting terms, gravity), Du the velocity
+ * divergence part of the density rate (sph_velocity_divergence: one pair loop with
+ * the kicked velocities) and Dr the rest (delta term, shifting terms). Because the
+ * density sees the kicked velocity, the acoustic pair (rho, u) is staggered as in the
+ * Stormer-Verlet scheme: stable for dt omega <= 2 with one evaluation, where RK4
+ * needs four for dt omega <= 2.83. Positions are second order; the density's
+ * rate is taken at r^n rather than r^{n+1/2}, a lag of half a step that does not
+ * accumulate (the per-step errors telescope to dt/2 times the change of the rate).
+ * The velocity-dependent parts of F (the shifting terms) and the viscosities use the
+ * predicted velocity u^{n+1/2} + dt/2 F^n. F, Dr and du are carried from step to step
+ * in the particle arrays (fu, fv, frho, sux, suy) and saved by checkpoints.
+ */
+static void leapfrog_rkl2_step(struct sim *s, double t_stop)
+{
+    struct integ *w = s->integ;
+    reserve(w, s->pt.n_fluid);
+    if (!w->have_lag) {
+        s->t_eval = s->t;
+        sph_evaluate(s, EVAL_VISCOSITY);
+        s->mls_version = s->state_version;
+        leapfrog_keep_rates(s);
+    }
+    s->stats.umax = w->lag_umax;
+    s->stats.amax = w->lag_amax;
+    double dt = clip_dt(s, timestep_compute(s, 0.0), t_stop);
+    prepare_frozen(s);
+    viscous_substep(s, 0.5 * dt);
+
+    double t0 = wall_time();
+    leapfrog_kick(s, 0.5 * dt);
+    boundary_update_velocity(s);
+    s->timer[TIMER_INTEGRATE] += wall_time() - t0;
+    sph_velocity_divergence(s, s->k.ddiv);
+    t0 = wall_time();
+    {
+        const int g = s->pt.n_ghost, nf = s->pt.n_fluid;
+        double *x = s->pt.x + g, *y = s->pt.y + g, *u = s->pt.u + g, *v = s->pt.v + g, *rho = s->pt.rho + g;
+        double *uh = w->y0[2], *vh = w->y0[3];
+        const double *sx = s->pt.sux + g, *sy = s->pt.suy + g, *fr = s->pt.frho + g, *dd = s->k.ddiv;
+        const double *fu = s->pt.fu + g, *fv = s->pt.fv + g;
+        const double h = 0.5 * dt;
+#pragma omp parallel for schedule(static)
+        for (int k = 0; k < nf; k++) {
+            rho[k] += dt * (fr[k] + dd[k]);
+            x[k] += dt * (u[k] + sx[k]);
+            y[k] += dt * (v[k] + sy[k]);
+            uh[k] = u[k];
+            vh[k] = v[k];
+            u[k] += h * fu[k]; /* predicted: for the velocity-dependent terms only */
+            v[k] += h * fv[k];
+        }
+        s->state_version++;
+        s->timer[TIMER_INTEGRATE] += wall_time() - t0;
+
+        s->t_eval = s->t + dt;
+        sph_evaluate(s, EVAL_VISCOSITY);
+        s->mls_version = s->state_version; /* the ghosts are current: nothing moves until the next drift */
+        leapfrog_keep_rates(s);
+
+        t0 = wall_time();
+#pragma omp parallel for schedule(static)
+        for (int k = 0; k < nf; k++) {
+            u[k] = uh[k] + h * fu[k];
+            v[k] = vh[k] + h * fv[k];
+        }
+        s->timer[TIMER_INTEGRATE] += wall_time() - t0;
+    }
+    prepare_frozen(s);
+    viscous_substep(s, 0.5 * dt);
+    finish_step(s, dt, t_stop);
+}
+
 void integrator_state(struct sim *s, struct integrator_state *st)
 {
     struct integ *w = s->integ;
     memset(st, 0, sizeof *st);
-    if (s->par.integrator != INTEGRATOR_RK4_RKL2)
+    if (s->par.integrator == INTEGRATOR_RK4)
         return;
+    const int g = s->pt.n_ghost, nf = s->pt.n_fluid;
     st->n_arrays = 1;
     st->array_name[0] = "eta";
-    st->array[0] = s->pt.eta + s->pt.n_ghost;
-    st->array_len[0] = s->pt.n_fluid;
+    st->array[0] = s->pt.eta + g;
+    if (s->par.integrator == INTEGRATOR_LEAPFROG_RKL2) {
+        /* the carried rates and the shifting velocity of the last evaluation */
+        static const char *const name[] = {"fu", "fv", "frho", "sux", "suy"};
+        double *arr[] = {s->pt.fu, s->pt.fv, s->pt.frho, s->pt.sux, s->pt.suy};
+        for (int a = 0; a < 5; a++) {
+            st->array_name[1 + a] = name[a];
+            st->array[1 + a] = arr[a] + g;
+        }
+        st->n_arrays = 6;
+    }
+    for (int a = 0; a < st->n_arrays; a++)
+        st->array_len[a] = nf;
     st->n_scalars = 3;
     st->scalar_name[0] = "have_lag";
     st->scalar[0] = &w->have_lag;
@@ -344,6 +475,9 @@ void integrator_step(struct sim *s, double t_stop)
     switch (s->par.integrator) {
     case INTEGRATOR_RK4_RKL2:
         rk4_rkl2_step(s, t_stop);
+        break;
+    case INTEGRATOR_LEAPFROG_RKL2:
+        leapfrog_rkl2_step(s, t_stop);
         break;
     case INTEGRATOR_RK4:
     default:

@@ -20,6 +20,13 @@
  *         dt and the frozen viscosities come from the last RK4 stage before them
  *         (4 evaluations per step; the lag is integrator state, see below).
  *
+ *   leapfrog_rkl2  the same splitting, the rest by kick-drift-kick leapfrog with one
+ *         evaluation per step, the density staggered with the velocity as in
+ *         Stormer-Verlet (integrator.c, leapfrog_rkl2_step): stable for dt omega <= 2
+ *         per evaluation where RK4 reaches 2.83 with four. dt from the acoustic and
+ *         body-force limits of the last evaluation; its rates are carried to the
+ *         next step (particles.h: fu, fv, frho) and saved by checkpoints.
+ *
  * An integrator does one step; sim_step() (sim.h) does what follows every step
  * (outflow, periodic wrap, blow-up checks).
  */
@@ -40,13 +47,15 @@ int integrator_last_stages(const struct sim *s);
 /* What an integrator carries from one step to the next besides the particle
  * state: named arrays (per fluid particle) and scalars, which checkpoints save and
  * restore (checkpoint.c). Pointers into the live state. */
+#define INTEGRATOR_MAX_ARRAYS 8
+#define INTEGRATOR_MAX_SCALARS 8
 struct integrator_state {
     int n_arrays, n_scalars;
-    const char *array_name[4];
-    double *array[4];
-    int array_len[4];
-    const char *scalar_name[8];
-    double *scalar[8];
+    const char *array_name[INTEGRATOR_MAX_ARRAYS];
+    double *array[INTEGRATOR_MAX_ARRAYS];
+    int array_len[INTEGRATOR_MAX_ARRAYS];
+    const char *scalar_name[INTEGRATOR_MAX_SCALARS];
+    double *scalar[INTEGRATOR_MAX_SCALARS];
 };
 void integrator_state(struct sim *s, struct integrator_state *st);
 

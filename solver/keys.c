@@ -55,9 +55,10 @@ const struct key_spec config_keys[] = {
     {"eos.p0", KEY_REAL, "0.0", 0, 1e9, NULL, "Pa", 0, "background pressure"},
 
     {"numerics", KEY_GROUP, "", U, U, NULL, "", 0, "scheme choices and constants (model.md §3)"},
-    {"numerics.integrator", KEY_STRING, "\"rk4\"", U, U, "rk4|rk4_rkl2", "", 0,
+    {"numerics.integrator", KEY_STRING, "\"rk4\"", U, U, "rk4|rk4_rkl2|leapfrog_rkl2", "", 0,
      "time integrator (integrator.h): rk4 = classical RK4 on all terms (the reference); "
-     "rk4_rkl2 = Strang splitting, viscous term by RKL2 super-time-stepping"},
+     "rk4_rkl2 = Strang splitting, viscous term by RKL2 super-time-stepping; "
+     "leapfrog_rkl2 = the same splitting, the rest by kick-drift-kick leapfrog (1 evaluation per step)"},
     {"numerics.boundary", KEY_STRING, "\"ghost_noslip\"", U, U, "ghost_noslip|ghost_freeslip", "", 0,
      "solid boundary treatment (boundary.h): fixed ghost particles with MLS mirror values"},
     {"numerics.visc_dt", KEY_STRING, "\"gershgorin\"", U, U, "gershgorin|fixed", "", 0,

@@ -9,6 +9,8 @@
 #include "config.h"
 #include "params.h"
 
+const char *const integrator_name[] = {"rk4", "rk4_rkl2", "leapfrog_rkl2"};
+
 #define GET_REAL(path, dst)                                                                                   \
     do {                                                                                                      \
         if (cfg_real(c, path, &(dst)))                                                                        \
@@ -222,7 +224,9 @@ int params_from_cfg(const struct cfg *c, struct params *p, struct cfg_error *err
 
     if (get_string(c, "numerics.integrator", &s, err))
         return -1;
-    p->integrator = strcmp(s, "rk4_rkl2") == 0 ? INTEGRATOR_RK4_RKL2 : INTEGRATOR_RK4;
+    p->integrator = strcmp(s, "rk4_rkl2") == 0        ? INTEGRATOR_RK4_RKL2
+                    : strcmp(s, "leapfrog_rkl2") == 0 ? INTEGRATOR_LEAPFROG_RKL2
+                                                      : INTEGRATOR_RK4;
     if (get_string(c, "numerics.boundary", &s, err))
         return -1;
     p->boundary = strcmp(s, "ghost_freeslip") == 0 ? BOUNDARY_GHOST_FREESLIP : BOUNDARY_GHOST_NOSLIP;

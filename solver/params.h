@@ -45,7 +45,9 @@ struct rheology_params {
 };
 
 /* Names of the swappable pieces: chosen at run time from the config. */
-enum integrator_kind { INTEGRATOR_RK4, INTEGRATOR_RK4_RKL2 };
+enum integrator_kind { INTEGRATOR_RK4, INTEGRATOR_RK4_RKL2, INTEGRATOR_LEAPFROG_RKL2 };
+/* numerics.integrator's values, indexed by enum integrator_kind */
+extern const char *const integrator_name[];
 enum boundary_kind { BOUNDARY_GHOST_NOSLIP, BOUNDARY_GHOST_FREESLIP };
 enum visc_dt_kind { VISC_DT_FIXED, VISC_DT_GERSHGORIN };
 enum viscous_form { VISCOUS_MORRIS, VISCOUS_MONAGHAN };

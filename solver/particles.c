@@ -17,7 +17,7 @@ static void *xcalloc(size_t n, size_t size)
 
 /* The double fields of every particle, in one list so that copy loops cannot miss one. */
 #define PARTICLE_DOUBLE_FIELDS(X)                                                                             \
-    X(x) X(y) X(u) X(v) X(rho) X(m) X(p) X(vol) X(eta) X(gdot) X(grx) X(gry) X(sux) X(suy) X(lambda)
+    X(x) X(y) X(u) X(v) X(rho) X(m) X(p) X(vol) X(eta) X(gdot) X(grx) X(gry) X(sux) X(suy) X(lambda) X(fu) X(fv) X(frho)
 
 void particles_alloc(struct particles *pt, int n_ghost, int cap)
 {

@@ -25,10 +25,14 @@
  *   nx, ny    unit vector from I to the ghost; dist = |G - I|, m
  *   uw, vw    the ghost's velocity in the viscous stress (no-slip mirror); the
  *             ghost's u, v (impermeable, free-slip mirror) serve all other terms
+ *   fu, fv    the leapfrog integrator's acceleration from the last evaluation, m/s^2,
+ *   frho      and its density rate less the velocity divergence, kg/m^3/s: carried
+ *             from one step to the next (integrator.h), so they live here, where
+ *             sorting and the outflow's compaction move them with their particle
  * Bookkeeping:
  *   id        stable particle id (output, ParaView)
- * Integrator state (x, y, u, v, rho of the fluid at the start of a step, stage
- * sums) lives in the integrator's work arrays, not here.
+ * Other integrator state (x, y, u, v, rho of the fluid at the start of a step, stage
+ * sums) lives in the integrator's work arrays, not here: nothing sorts it between steps.
  */
 #ifndef DFSPH_PARTICLES_H
 #define DFSPH_PARTICLES_H
@@ -41,6 +45,7 @@ struct particles {
     int n_ghost, n_fluid, n, cap;
     double *x, *y, *u, *v, *rho, *m;
     double *p, *vol, *eta, *gdot, *grx, *gry, *sux, *suy, *lambda;
+    double *fu, *fv, *frho; /* leapfrog_rkl2's carried rates (integrator.h); unused otherwise */
     double *ix, *iy, *nx, *ny, *dist, *uw, *vw; /* size n_ghost */
     int64_t *id;
 };

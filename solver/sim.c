@@ -32,8 +32,8 @@ static void rates_reserve(struct rates *k, int n)
 {
     if (n <= k->cap)
         return;
-    double **f[5] = {&k->dx, &k->dy, &k->du, &k->dv, &k->drho};
-    for (int c = 0; c < 5; c++) {
+    double **f[6] = {&k->dx, &k->dy, &k->du, &k->dv, &k->drho, &k->ddiv};
+    for (int c = 0; c < 6; c++) {
         free(*f[c]);
         *f[c] = xmalloc((size_t)n * sizeof(double));
     }
@@ -101,8 +101,8 @@ void sim_free(struct sim *s)
     free(s->vm.end);
     free(s->vm.j);
     free(s->vm.c);
-    double **f[5] = {&s->k.dx, &s->k.dy, &s->k.du, &s->k.dv, &s->k.drho};
-    for (int c = 0; c < 5; c++)
+    double **f[6] = {&s->k.dx, &s->k.dy, &s->k.du, &s->k.dv, &s->k.drho, &s->k.ddiv};
+    for (int c = 0; c < 6; c++)
         free(*f[c]);
     memset(s, 0, sizeof *s);
 }

@@ -20,6 +20,7 @@
 /* Rates of change of the fluid state (index k = fluid particle k, from 0). */
 struct rates {
     double *dx, *dy, *du, *dv, *drho;
+    double *ddiv; /* the velocity-divergence part of drho, -rho_i sum (u_j - u_i) . grad W V */
     int cap;
 };
 
@@ -31,6 +32,10 @@ struct visc_matrix {
     int *j;
     double *c;
     size_t cap;
+    /* what it was built from: valid while neither the particles (state_version) nor
+     * the viscosities (which only an evaluation changes: n_evals) have changed since */
+    int built;
+    int64_t built_version, built_evals;
 };
 
 /* What the last rate evaluation measured, for the time step. */

@@ -292,6 +292,7 @@ void sph_rates(struct sim *s, int viscous)
         k->dv[row] = dv;
         /* -rho_i sum [(u_j + du_j) - (u_i + du_i)] . grad W V + sum (rho_j du_j + rho_i du_i) . grad W V */
         k->drho[row] = -p.rhoi * (a.div + a.dj - a.di) + a.rdj + p.rhoi * a.di + dhc * a.dsum;
+        k->ddiv[row] = -p.rhoi * a.div;
         k->dx[row] = p.ui + p.sxi;
         k->dy[row] = p.vi + p.syi;
         double a2 = du * du + dv * dv;
@@ -307,6 +308,38 @@ void sph_rates(struct sim *s, int viscous)
     s->stats.amax = sqrt(amax2);
     s->stats.visc_rate = vrate;
     s->stats.eta_max = etamax;
+}
+
+/* The continuity equation's velocity part alone, for the current velocities at
+ * frozen positions and volumes; the same pair arithmetic as rate_pair's div sum. */
+PAIR_INLINE double div_pair(const struct sim *s, const int j, const double xi, const double yi, const double ui,
+                            const double vi)
+{
+    const struct particles *pt = &s->pt;
+    const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= s->ker.rc2)
+        return 0.0;
+    const double FV = kernel_f(&s->ker, sqrt(r2)) * pt->vol[j];
+    return (pt->u[j] - ui) * (dx * FV) + (pt->v[j] - vi) * (dy * FV);
+}
+
+void sph_velocity_divergence(struct sim *s, double *out)
+{
+    const struct particles *pt = &s->pt;
+    const struct nlist *nl = &s->nl_fluid;
+    const int g0 = pt->n_ghost;
+    double t0 = wall_time();
+#pragma omp parallel for schedule(dynamic, 64)
+    for (int i = g0; i < pt->n; i++) {
+        const double xi = pt->x[i], yi = pt->y[i], ui = pt->u[i], vi = pt->v[i];
+        const int row = i - g0;
+        double div = 0.0;
+        for (int e = nl->start[row]; e < nl->start[row + 1]; e++)
+            div += div_pair(s, nl->j[e], xi, yi, ui, vi);
+        out[row] = -pt->rho[i] * div;
+    }
+    s->timer[TIMER_RATES] += wall_time() - t0;
 }
 
 void sph_evaluate(struct sim *s, int flags)

@@ -69,6 +69,13 @@ void sph_gradients(struct sim *s, double u_max, int strain);
  * viscous term (it is then integrated separately, integrator.h). */
 void sph_rates(struct sim *s, int viscous);
 
+/* The velocity-divergence part of the density rate, out[k] = -rho_i sum_j (u_j - u_i)
+ * . grad_i W_ij V_j (the ghosts' impermeable velocities), for the current velocities
+ * at the positions and volumes of the last evaluation: what a staggered (leapfrog)
+ * integrator needs after its kick (integrator.h). Equal to s->k.ddiv of sph_rates
+ * for the same velocities. */
+void sph_velocity_divergence(struct sim *s, double *out);
+
 /* Full evaluation at the current particle state: lists, EOS, ghosts, both passes.
  * flags: EVAL_VISCOUS includes the viscous term (and so the viscosities);
  * EVAL_VISCOSITY computes the viscosities without the viscous term (split

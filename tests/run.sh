@@ -41,6 +41,25 @@ t_poiseuille_newtonian() {
         "$TESTBIN/check_poiseuille" "$OUT/pn_rkl2/final.h5" 0.02
 }
 
+t_leapfrog() {
+    # the leapfrog split integrator (one evaluation per step) at cfl 1.25, a quarter above
+    # the constant the project uses with it (at cfl 2 the tank's pressure error is 163 %,
+    # measured): the tank at rest, the Newtonian Poiseuille flow, and the water dam break
+    # against Martin & Moyce with t_dambreak_water's tolerances (the one of the three
+    # where the density follows a velocity divergence: leaving it out of the drift, or
+    # taking it before the kick, blows the run up)
+    solve configs/dambreak_water.cfg --out "$OUT/lf_dambreak" --until 0.25 --set numerics.integrator=leapfrog_rkl2 \
+        --set numerics.cfl=1.25 || return 1
+    "$TESTBIN/check_dambreak" "$OUT/lf_dambreak" tests/data 0.25 0.10 >"$OUT/lf_dambreak.txt"
+    local rc=$?
+    tail -n 3 "$OUT/lf_dambreak.txt"
+    [ $rc -eq 0 ] &&
+        solve configs/hydrostatic.cfg --out "$OUT/lf_hydrostatic" --set numerics.integrator=leapfrog_rkl2 \
+        --set numerics.cfl=1.25 && "$TESTBIN/check_hydrostatic" "$OUT/lf_hydrostatic/final.h5" &&
+        solve configs/poiseuille_newtonian.cfg --out "$OUT/lf_poiseuille" --set numerics.integrator=leapfrog_rkl2 &&
+        "$TESTBIN/check_poiseuille" "$OUT/lf_poiseuille/final.h5" 0.02
+}
+
 t_poiseuille_bingham() {
     solve configs/poiseuille_bingham.cfg --out "$OUT/pbingham" && "$TESTBIN/check_poiseuille" "$OUT/pbingham/final.h5" 0.02
 }
@@ -84,9 +103,9 @@ t_surface_shift() {
 }
 
 t_threads() {
-    # a short flume run gives the same bytes with 1 and 2 threads, for both integrators
+    # a short flume run gives the same bytes with 1 and 2 threads, for each integrator
     local rc=0
-    for integ in rk4 rk4_rkl2; do
+    for integ in rk4 rk4_rkl2 leapfrog_rkl2; do
         for th in 1 2; do
             solve configs/flume.cfg --out "$OUT/threads_${integ}_$th" --dx 0.01 --until 0.25 --threads $th \
                 --set numerics.integrator=$integ --set output.interval=0 || return 1
@@ -95,6 +114,27 @@ t_threads() {
             echo "  $integ: final.h5 /particles identical for 1 and 2 threads  ok"
         else
             echo "  $integ: final.h5 /particles differ between 1 and 2 threads  FAIL"
+            rc=1
+        fi
+    done
+    return $rc
+}
+
+t_outputs_inert() {
+    # writing a snapshot recomputes derived fields for the file; whatever an integrator
+    # carries from step to step must survive it: a run with snapshots every 0.05 s ends
+    # in the same bytes as one without (before the shifting velocities were kept,
+    # leapfrog_rkl2's differed)
+    local rc=0
+    for integ in rk4_rkl2 leapfrog_rkl2; do
+        for oi in 0 0.05; do
+            solve configs/flume.cfg --out "$OUT/inert_${integ}_$oi" --dx 0.01 --until 0.25 --threads 1 \
+                --set numerics.integrator=$integ --set output.interval=$oi || return 1
+        done
+        if h5diff -q "$OUT/inert_${integ}_0/final.h5" "$OUT/inert_${integ}_0.05/final.h5" /particles /particles; then
+            echo "  $integ: final.h5 /particles identical with and without snapshots  ok"
+        else
+            echo "  $integ: final.h5 /particles differ with snapshots every 0.05 s  FAIL"
             rc=1
         fi
     done
@@ -122,6 +162,8 @@ t_wall_clamp() {
 
 # restart equivalence and damaged / refused / failing checkpoints (tests/restart.sh)
 t_restart_kill() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" kill; }
+# the same with the leapfrog integrator, whose rates are carried from step to step
+t_restart_leapfrog() { RESTART_INTEGRATOR=leapfrog_rkl2 tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_lf" kill; }
 t_restart_term() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" term; }
 t_restart_damaged() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" damaged; }
 t_restart_config() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" config; }
@@ -167,8 +209,8 @@ t_post_study() { tests/post_study.sh "$BIN" "$OUT/post" study "$TESTBIN"; }
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
-ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian poiseuille_bingham poiseuille_hb
-     dambreak_water surface_shift threads restart_kill restart_term restart_damaged restart_config restart_diskfull
+ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog poiseuille_bingham poiseuille_hb
+     dambreak_water surface_shift threads outputs_inert restart_kill restart_leapfrog restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
      post_uncertainty gci)
 

@@ -4,7 +4,8 @@
 #
 #   flume: the three resolutions of configs/conv_flume.cfg (split integrator, cfl 1.5)
 #          and the variants of configs/chart_flume.cfg at dx = 1 cm (RK4, cfl 1, h/dx
-#          1.5, gamma_c 1 and 0.01 1/s); error of Hj, Qp and RE relative to the finest
+#          1.5, gamma_c 1 and 0.01 1/s), and configs/chart_leapfrog.cfg (the leapfrog
+#          split integrator at cfl 1, 10 and 6.67 mm); error of Hj, Qp and RE relative to the finest
 #          run of conv_flume (I25-H2-dx4.4); the point's error is the largest of the three. (EB needs
 #          a free-flow run with the same settings: only the resolutions have one, so EB
 #          is listed, not charted.)
@@ -25,8 +26,11 @@ cd "$(dirname "$0")/.."
 ./scripts/validate_dambreak.sh >/dev/null
 ./scripts/validate_flume.sh >/dev/null
 run_study chart_flume 4   # 4: some variants failed (RK4 at cfl 1.5 blows up): listed, not charted
-post_flags=(--no-figures --quiet --reports "$REPORT/chart_flume" --tables "$RESULTS/chart_flume" --uncertainty none)
-"$BIN/dfsph-post" "$RESULTS/chart_flume.db" "${post_flags[@]}"
+run_study chart_leapfrog 4
+for st in chart_flume chart_leapfrog; do
+    "$BIN/dfsph-post" "$RESULTS/$st.db" --no-figures --quiet --reports "$REPORT/$st" --tables "$RESULTS/$st" \
+        --uncertainty none
+done
 
 T=$(mktemp -d /tmp/dfsph-chart.XXXXXX)
 trap 'rm -rf "$T"' EXIT
@@ -39,6 +43,7 @@ REF=$(sqlite3 "$RESULTS/conv_flume.db" "SELECT case_id FROM post_cases WHERE cas
 sqlite3 -separator ' ' "$RESULTS/conv_flume.db" "$Q AND pc.case_id LIKE 'I25-H2-%'" |
     awk '{ $1 = "split_cfl1.5_" $1; print }' >"$T/flume"
 sqlite3 -separator ' ' "$RESULTS/chart_flume.db" "$Q" | awk '{ $1 = "dx10_" $1; print }' >>"$T/flume"
+sqlite3 -separator ' ' "$RESULTS/chart_leapfrog.db" "$Q" | awk '{ $1 = "leapfrog_cfl1_" $1; print }' >>"$T/flume"
 grep -q "_$REF " "$T/flume" || { echo "chart: no finished $REF in $RESULTS/conv_flume.db"; exit 1; }
 awk -v ref="split_cfl1.5_$REF" '
     NR == FNR { if ($1 == ref) { h = $4; q = $5; r = $6; e = $7 } next }
@@ -119,10 +124,13 @@ fi
     echo "|---|---:|---:|---:|---:|---:|---:|---|"
     awk '{ printf "| %s | %s | %+.1f %% | %+.1f %% | %+.1f %% | %s | %.1f %% | %s |\n", $1, $2, 100 * $3, 100 * $4,
            100 * $5, ($6 == "nan" ? "-" : sprintf("%+.1f %%", 100 * $6)), 100 * $7, $8 }' "$T/flume_p"
-    sqlite3 -separator ' ' "$RESULTS/chart_flume.db" "SELECT id, printf('%.4g', sim_time), exit_code FROM cases
-        WHERE status = 'failed' ORDER BY seq" | while read -r id t code; do
-        echo
-        echo "Failed, not charted: dx10_$id, exit $code at t = $t s (\`dfsph-sweep status chart_flume\`)."
+    for st in chart_flume chart_leapfrog; do
+        pre=dx10_; [ $st = chart_leapfrog ] && pre=leapfrog_cfl1_
+        sqlite3 -separator ' ' "$RESULTS/$st.db" "SELECT id, printf('%.4g', sim_time), exit_code FROM cases
+            WHERE status = 'failed' ORDER BY seq" | while read -r id t code; do
+            echo
+            echo "Failed, not charted: $pre$id, exit $code at t = $t s (\`dfsph-sweep status $st\`)."
+        done
     done
     echo
     echo "### Bingham dam break (reference $BREF)"

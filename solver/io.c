@@ -566,27 +566,20 @@ int io_write_particle_content(hid_t f, struct sim *s, const char *config_text)
 {
     /* the derived fields are recomputed for the file, but some are integrator state
      * (the split integrators carry the viscosities, the leapfrog also the shifting
-     * velocities): keep everything the integrator carries, and the shear rates, as they
-     * were, so that writing a file never changes the run (measured before the shifting
-     * velocities were kept: leapfrog_rkl2 with snapshots every 0.05 s and without ended
-     * in different bits) */
-    const size_t n = (size_t)s->pt.n;
+     * velocities and its rates): keep what the integrator carries as it was, so that
+     * writing a file never changes the run (test outputs_inert; before the shifting
+     * velocities were kept, leapfrog_rkl2 with snapshots every 0.05 s and without ended
+     * in different bits). The rest (shear rates, RK4's viscosities) every evaluation
+     * recomputes before it reads them. */
     struct integrator_state ist;
     integrator_state(s, &ist);
-    double *keep_eta = malloc((n ? n : 1) * sizeof(double)), *keep_gdot = malloc((n ? n : 1) * sizeof(double));
     double *keep[INTEGRATOR_MAX_ARRAYS] = {NULL};
-    int ok = keep_eta && keep_gdot;
-    for (int a = 0; a < ist.n_arrays && ok; a++)
-        ok = (keep[a] = malloc((size_t)(ist.array_len[a] ? ist.array_len[a] : 1) * sizeof(double))) != NULL;
-    if (!ok) {
-        free(keep_eta);
-        free(keep_gdot);
-        for (int a = 0; a < ist.n_arrays; a++)
-            free(keep[a]);
-        return -1;
-    }
-    memcpy(keep_eta, s->pt.eta, n * sizeof(double));
-    memcpy(keep_gdot, s->pt.gdot, n * sizeof(double));
+    for (int a = 0; a < ist.n_arrays; a++)
+        if (!(keep[a] = malloc((size_t)(ist.array_len[a] ? ist.array_len[a] : 1) * sizeof(double)))) {
+            while (a-- > 0)
+                free(keep[a]);
+            return -1;
+        }
     for (int a = 0; a < ist.n_arrays; a++)
         memcpy(keep[a], ist.array[a], (size_t)ist.array_len[a] * sizeof(double));
     io_refresh_derived(s);
@@ -604,14 +597,10 @@ int io_write_particle_content(hid_t f, struct sim *s, const char *config_text)
         rc |= io_attr_string(f, "config", config_text);
     if (rc == 0)
         rc = io_write_fields(f, "particles", s, 0, 0);
-    memcpy(s->pt.eta, keep_eta, n * sizeof(double));
-    memcpy(s->pt.gdot, keep_gdot, n * sizeof(double));
     for (int a = 0; a < ist.n_arrays; a++) {
         memcpy(ist.array[a], keep[a], (size_t)ist.array_len[a] * sizeof(double));
         free(keep[a]);
     }
-    free(keep_eta);
-    free(keep_gdot);
     return rc;
 }
 

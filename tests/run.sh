@@ -124,9 +124,9 @@ t_outputs_inert() {
     # writing a snapshot recomputes derived fields for the file; whatever an integrator
     # carries from step to step must survive it: a run with snapshots every 0.05 s ends
     # in the same bytes as one without (before the shifting velocities were kept,
-    # leapfrog_rkl2's differed)
+    # leapfrog_rkl2's differed), for each integrator
     local rc=0
-    for integ in rk4_rkl2 leapfrog_rkl2; do
+    for integ in rk4 rk4_rkl2 leapfrog_rkl2; do
         for oi in 0 0.05; do
             solve configs/flume.cfg --out "$OUT/inert_${integ}_$oi" --dx 0.01 --until 0.25 --threads 1 \
                 --set numerics.integrator=$integ --set output.interval=$oi || return 1

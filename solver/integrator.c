@@ -23,6 +23,10 @@ struct integ {
      * of the last RK4 stage, which set the next dt, and its viscosities (pt->eta),
      * which the next viscous half-step uses */
     double have_lag, lag_umax, lag_amax;
+    /* numerics.viscous_merge: the viscous sub-step (s) owed to the velocities, the
+     * second half of the last step, which the next step's first half takes over */
+    double visc_pending;
+    int synced; /* integrator_sync_begin() applied visc_pending to a copy in use */
 };
 
 static double **state_fields(struct sim *s, double *f[5])
@@ -297,6 +301,68 @@ static void prepare_frozen(struct sim *s)
 }
 
 /*
+ * The two viscous halves of a split step. With numerics.viscous_merge the second
+ * half is not done at the end of the step but owed (visc_pending) and done by the
+ * next step's first half as one sub-step over dt_n/2 + dt_{n+1}/2: both halves
+ * would act at the same positions with the same frozen viscosities (change #12
+ * shares their matrix already), so the splitting is the same, V(a) V(b) = V(a + b)
+ * for the exact viscous flow, and only the RKL2 discretisation differs. The RKL2
+ * stage count grows as the square root of the sub-step: one sub-step over dt costs
+ * ~0.71x the stages of two over dt/2. Between steps the velocities then lack
+ * V(visc_pending); what reads them (monitors, snapshots, final.h5) calls
+ * integrator_sync_begin/end, which apply it to the velocities and take it back, so
+ * that outputs never change the run; checkpoints save the owed velocities as they
+ * are, with visc_pending, and a resumed run goes on in the same bits.
+ */
+static void first_viscous_half(struct sim *s, double dt)
+{
+    struct integ *w = s->integ;
+    prepare_frozen(s);
+    viscous_substep(s, w->visc_pending + 0.5 * dt);
+    w->visc_pending = 0.0;
+}
+
+static void last_viscous_half(struct sim *s, double dt)
+{
+    if (s->par.viscous_merge) {
+        struct integ *w = s->integ;
+        w->visc_pending = 0.5 * dt;
+        return;
+    }
+    prepare_frozen(s);
+    viscous_substep(s, 0.5 * dt);
+}
+
+int integrator_sync_begin(struct sim *s)
+{
+    struct integ *w = s->integ;
+    if (!w || w->synced || !(w->visc_pending > 0.0))
+        return 0;
+    const int g = s->pt.n_ghost, nf = s->pt.n_fluid;
+    /* acc[0..1] are scratch of an RK4 step only, free between steps */
+    memcpy(w->acc[0], s->pt.u + g, (size_t)nf * sizeof(double));
+    memcpy(w->acc[1], s->pt.v + g, (size_t)nf * sizeof(double));
+    const int stages = w->last_stages;
+    prepare_frozen(s);
+    viscous_substep(s, w->visc_pending);
+    w->last_stages = stages;
+    w->synced = 1;
+    return 1;
+}
+
+void integrator_sync_end(struct sim *s)
+{
+    struct integ *w = s->integ;
+    if (!w || !w->synced)
+        return;
+    const int g = s->pt.n_ghost, nf = s->pt.n_fluid;
+    memcpy(s->pt.u + g, w->acc[0], (size_t)nf * sizeof(double));
+    memcpy(s->pt.v + g, w->acc[1], (size_t)nf * sizeof(double));
+    boundary_update_velocity(s);
+    w->synced = 0;
+}
+
+/*
  * Strang splitting: V(dt/2), inviscid RK4 over dt, V(dt/2). dt comes from the
  * acoustic and body-force limits of the last RK4 stage of the previous step, and
  * both viscous halves use the viscosities of the last RK4 evaluation (for the first
@@ -318,14 +384,12 @@ static void rk4_rkl2_step(struct sim *s, double t_stop)
     s->stats.umax = w->lag_umax;
     s->stats.amax = w->lag_amax;
     double dt = clip_dt(s, timestep_compute(s, 0.0), t_stop);
-    prepare_frozen(s);
-    viscous_substep(s, 0.5 * dt);
+    first_viscous_half(s, dt);
     rk4_advance(s, dt, 0, 0);
     w->lag_umax = s->stats.umax;
     w->lag_amax = s->stats.amax;
     s->t_eval = s->t + dt;
-    prepare_frozen(s);
-    viscous_substep(s, 0.5 * dt);
+    last_viscous_half(s, dt);
     finish_step(s, dt, t_stop);
 }
 
@@ -392,8 +456,7 @@ static void leapfrog_rkl2_step(struct sim *s, double t_stop)
     s->stats.umax = w->lag_umax;
     s->stats.amax = w->lag_amax;
     double dt = clip_dt(s, timestep_compute(s, 0.0), t_stop);
-    prepare_frozen(s);
-    viscous_substep(s, 0.5 * dt);
+    first_viscous_half(s, dt);
 
     double t0 = wall_time();
     leapfrog_kick(s, 0.5 * dt);
@@ -434,8 +497,7 @@ static void leapfrog_rkl2_step(struct sim *s, double t_stop)
         }
         s->timer[TIMER_INTEGRATE] += wall_time() - t0;
     }
-    prepare_frozen(s);
-    viscous_substep(s, 0.5 * dt);
+    last_viscous_half(s, dt);
     finish_step(s, dt, t_stop);
 }
 
@@ -468,6 +530,11 @@ void integrator_state(struct sim *s, struct integrator_state *st)
     st->scalar[1] = &w->lag_umax;
     st->scalar_name[2] = "lag_amax";
     st->scalar[2] = &w->lag_amax;
+    if (s->par.viscous_merge) {
+        st->scalar_name[3] = "visc_pending";
+        st->scalar[3] = &w->visc_pending;
+        st->n_scalars = 4;
+    }
 }
 
 void integrator_step(struct sim *s, double t_stop)

@@ -27,6 +27,10 @@
  *         body-force limits of the last evaluation; its rates are carried to the
  *         next step (particles.h: fu, fv, frho) and saved by checkpoints.
  *
+ *   numerics.viscous_merge (split integrators): the last viscous half of a step and
+ *         the first of the next done as one RKL2 sub-step over (dt_n + dt_{n+1})/2:
+ *         the same splitting, ~0.71x the RKL2 stages (s ~ sqrt(tau lambda)).
+ *
  * An integrator does one step; sim_step() (sim.h) does what follows every step
  * (outflow, periodic wrap, blow-up checks).
  */
@@ -40,6 +44,14 @@ void integrator_free(struct sim *s);
 
 /* One step of at most t_stop - s->t; updates the fluid state, s->t, s->step, s->dt. */
 void integrator_step(struct sim *s, double t_stop);
+
+/* numerics.viscous_merge: between two steps the velocities lack the owed viscous
+ * half-step (integrator.c, first_viscous_half). sync_begin applies it to the live
+ * velocities (returns 1 if it did), sync_end restores them: wrap every reader of
+ * velocities (monitors, snapshots, final.h5) in the pair; never a checkpoint, which
+ * saves the owed state. No-ops without an owed sub-step. */
+int integrator_sync_begin(struct sim *s);
+void integrator_sync_end(struct sim *s);
 
 /* RKL2 stages of the last viscous sub-step (0 for unsplit integrators). */
 int integrator_last_stages(const struct sim *s);

@@ -134,10 +134,16 @@ void monitor_sample(struct monitor *m, const struct sim *s)
     m->n++;
 }
 
+int monitor_is_due(const struct monitor *m, const struct sim *s)
+{
+    const double dt = s->par.monitor_interval;
+    return !(s->t < (double)m->next_k * dt - 1e-9 * dt);
+}
+
 void monitor_sample_if_due(struct monitor *m, const struct sim *s)
 {
     const double dt = s->par.monitor_interval;
-    if (s->t < (double)m->next_k * dt - 1e-9 * dt)
+    if (!monitor_is_due(m, s))
         return;
     monitor_sample(m, s);
     while ((double)m->next_k * dt - 1e-9 * dt <= s->t)

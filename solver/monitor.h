@@ -51,7 +51,8 @@ struct monitor {
 void monitor_init(struct monitor *m, const struct sim *s);
 void monitor_free(struct monitor *m);
 
-/* Take a sample if the run has reached the next sample time. */
+/* Whether the run has reached the next sample time; take a sample if it has. */
+int monitor_is_due(const struct monitor *m, const struct sim *s);
 void monitor_sample_if_due(struct monitor *m, const struct sim *s);
 /* Take a sample now (forced at the end time). */
 void monitor_sample(struct monitor *m, const struct sim *s);

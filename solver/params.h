@@ -100,6 +100,7 @@ struct params {
     double fs_lambda_inner;      /* lambda above which a particle is inside */
     double mls_min_det;          /* MLS moment matrix determinant below which Shepard is used */
     int wall_clamp;              /* put fluid particles found inside a solid back (sim.h) */
+    int viscous_merge;           /* split integrators: one viscous sub-step per step boundary (integrator.h) */
     double skin_over_h;          /* neighbour-list skin / h */
     int sort_every;              /* reorder particles by cell every N steps */
     int rkl2_max_stages;         /* cap on super-time-stepping stages */

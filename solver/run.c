@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "checkpoint.h"
+#include "integrator.h"
 #include "config.h"
 #include "io.h"
 #include "monitor.h"
@@ -243,6 +244,20 @@ static void write_status(struct run *r, const char *state, const char *message)
     r->last_status_wall = wall_time();
 }
 
+/* A monitor sample of the synchronised velocities (integrator.h); if_due: only at a
+ * sample time. The blow-up sample takes the state as it is. */
+static void sample_monitors(struct run *r, int if_due)
+{
+    if (if_due && !monitor_is_due(&r->mon, r->s))
+        return;
+    integrator_sync_begin(r->s);
+    if (if_due)
+        monitor_sample_if_due(&r->mon, r->s);
+    else
+        monitor_sample(&r->mon, r->s);
+    integrator_sync_end(r->s);
+}
+
 static int write_checkpoint(struct run *r)
 {
     char msg[1200];
@@ -267,7 +282,10 @@ static int write_snapshot(struct run *r)
     struct sim *s = r->s;
     double t0 = wall_time();
     snprintf(file, sizeof file, "%s/snap_%06d.h5", r->o->out_dir, r->out.next_snap);
-    if (io_write_particle_file(s, file, r->config, "snapshot") != 0) {
+    integrator_sync_begin(s); /* the velocities with the owed viscous sub-step */
+    int wrc = io_write_particle_file(s, file, r->config, "snapshot");
+    integrator_sync_end(s);
+    if (wrc != 0) {
         fprintf(stderr, "\ndfsph-solve: cannot write %s: %s\n", file, strerror(errno));
         return -1;
     }
@@ -291,7 +309,9 @@ static int write_final(struct run *r)
     char file[4400];
     snprintf(file, sizeof file, "%s/final.h5", r->o->out_dir);
     hid_t f = io_mem_file();
+    integrator_sync_begin(r->s);
     int rc = f < 0 ? -1 : io_write_particle_content(f, r->s, r->config);
+    integrator_sync_end(r->s);
     if (rc == 0)
         rc = monitor_write_summary(&r->mon, f, "monitors_summary");
     if (rc == 0)
@@ -436,7 +456,7 @@ int run_main(const struct run_opts *o)
                 dfsph_version, par.scene, s->pt.n_fluid, s->pt.n_ghost, par.dx, par.h, omp_get_max_threads());
 
     if (!resumed) {
-        monitor_sample(&r.mon, s);
+        sample_monitors(&r, 0);
         r.mon.next_k = 1;
         r.out.next_ckpt = 1;
     }
@@ -482,7 +502,7 @@ int run_main(const struct run_opts *o)
             rc = EXIT_BLOWUP;
             break;
         }
-        monitor_sample_if_due(&r.mon, s);
+        sample_monitors(&r, 1);
         int due_sim = s->t >= (double)r.out.next_ckpt * par.ckpt_interval - 1e-12 && s->t < par.t_end;
         int due_wall = wall_time() - r.last_ckpt_wall >= r.ckpt_wall_interval && s->t < par.t_end;
         if (due_sim || due_wall) {
@@ -503,7 +523,7 @@ int run_main(const struct run_opts *o)
          * --until can continue), then final.h5, which marks the run finished */
         const double *last = r.mon.data + (size_t)(r.mon.n - 1) * (size_t)r.mon.ncols;
         if (r.mon.n == 0 || last[0] < s->t)
-            monitor_sample(&r.mon, s);
+            sample_monitors(&r, 0);
         if (write_checkpoint(&r) != 0 || write_final(&r) != 0)
             rc = EXIT_RUNTIME;
     }

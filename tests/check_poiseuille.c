@@ -8,6 +8,13 @@
  *   i.e. s > L = d/2 - tau_y/(rho g); with a = rho g / K:
  *     u(s) = a^(1/N) N/(N+1) [L^((N+1)/N) - (L - min(s, L))^((N+1)/N)]
  *
+ * With --transient (Newtonian only): the start-up from rest at the file's time t,
+ * the sine series of the diffusion equation with the steady profile as its limit
+ * (e.g. Batchelor 1967, §4.3; each mode decays on its own):
+ *     u(s, t) = sum_{k odd} 4 g d^2 / (nu pi^3 k^3) sin(k pi s / d) [1 - exp(-k^2 pi^2 nu t / d^2)]
+ * which tests the time integration of the viscous term (the RKL2 sub-steps of the
+ * split integrators) where the steady state cannot.
+ *
  * Reports the L2 error sqrt(sum (u - u_exact)^2 / sum u_exact^2) over the fluid
  * particles and fails above TOL (default 0.02).
  */
@@ -25,16 +32,34 @@ static double exact(const struct params *p, double s, double d)
     return pow(a, 1.0 / n) * n / (n + 1.0) * (pow(L, (n + 1.0) / n) - pow(L - sc, (n + 1.0) / n));
 }
 
+static double exact_transient(const struct params *p, double s, double d, double t)
+{
+    const double nu = p->rheo.mu / p->rho0, g = p->gx;
+    double u = 0.0;
+    for (int k = 1; k < 2000; k += 2) {
+        const double a = 4.0 * g * d * d / (nu * M_PI * M_PI * M_PI * k * k * k);
+        u += a * sin(k * M_PI * s / d) * (1.0 - exp(-(double)k * k * M_PI * M_PI * nu * t / (d * d)));
+    }
+    return u;
+}
+
 int main(int argc, char **argv)
 {
+    int transient = argc > 1 && strcmp(argv[argc - 1], "--transient") == 0;
+    if (transient)
+        argc--;
     if (argc < 2) {
-        fprintf(stderr, "usage: check_poiseuille FINAL.h5 [TOL]\n");
+        fprintf(stderr, "usage: check_poiseuille FINAL.h5 [TOL] [--transient]\n");
         return 2;
     }
     double tol = argc > 2 ? atof(argv[2]) : 0.02;
     struct pfile pf;
     pfile_read(argv[1], &pf);
     const struct params *p = &pf.par;
+    if (transient && p->rheo.model != RHEO_NEWTONIAN) {
+        fprintf(stderr, "check_poiseuille: --transient needs a Newtonian fluid\n");
+        return 2;
+    }
     const double y0 = p->fluid[0].y0, d = p->fluid[0].y1 - p->fluid[0].y0;
     double num = 0, den = 0, vmax = 0, umax = 0, uemax = 0;
     int nf = 0;
@@ -44,7 +69,7 @@ int main(int argc, char **argv)
         double s = pf.y[i] - y0;
         if (s > d - s)
             s = d - s;
-        double ue = exact(p, s, d);
+        double ue = transient ? exact_transient(p, s, d, pf.t) : exact(p, s, d);
         num += (pf.u[i] - ue) * (pf.u[i] - ue);
         den += ue * ue;
         vmax = fmax(vmax, fabs(pf.v[i]));
@@ -52,8 +77,8 @@ int main(int argc, char **argv)
         uemax = fmax(uemax, ue);
         nf++;
     }
-    printf("check_poiseuille: %s, t = %g s, %d particles, %.0f across, u_max = %.5g m/s (exact %.5g)\n",
-           p->scene, pf.t, nf, d / p->dx, umax, uemax);
+    printf("check_poiseuille: %s%s, t = %g s, %d particles, %.0f across, u_max = %.5g m/s (exact %.5g)\n",
+           p->scene, transient ? " (start-up)" : "", pf.t, nf, d / p->dx, umax, uemax);
     int fail = check_le("L2 error of u_x against the closed form", sqrt(num / den), tol);
     fail += check_le("max |u_y| / u_max (exact 0)", vmax / uemax, 0.01);
     pfile_free(&pf);

@@ -9,14 +9,14 @@
 #   restart.sh BIN TESTBIN WORKDIR diskfull  failing checkpoint writes (injected; tmpfs if mountable)
 #
 # The case: the flume at dx = 1 cm to t = 0.4 s (split integrator, or the one named
-# by RESTART_INTEGRATOR), checkpoints every 0.02 s of simulated time, snapshots every
-# 0.1 s. Compared: final.h5 /particles and monitors.h5 (h5diff, exact).
+# by RESTART_INTEGRATOR; RESTART_SET adds options, e.g. --set KEY=VALUE), checkpoints
+# every 0.02 s of simulated time, snapshots every 0.1 s. Compared: final.h5 /particles and monitors.h5 (h5diff, exact).
 set -u
 BIN=$1; TESTBIN=$2; W=$3; WHAT=$4
 SOLVE="$BIN/dfsph-solve"
 CASE=(configs/flume.cfg --dx 0.01 --until 0.4 --set numerics.integrator=${RESTART_INTEGRATOR:-rk4_rkl2}
       --set numerics.cfl=${RESTART_CFL:-1.0} --set checkpoint.interval=0.02
-      --set output.interval=0.1 --quiet)
+      --set output.interval=0.1 --quiet ${RESTART_SET:-})
 mkdir -p "$W"
 
 reference() {

@@ -60,6 +60,29 @@ t_leapfrog() {
         "$TESTBIN/check_poiseuille" "$OUT/lf_poiseuille/final.h5" 0.02
 }
 
+t_viscous_startup() {
+    # the start-up of the Newtonian Poiseuille flow from rest, at t = 0.08 s (half the
+    # e-folding time of its slowest mode; u_max 37 % of the steady one), against the sine
+    # series (check_poiseuille --transient): the time integration of the viscous term,
+    # which the steady profile cannot test. The acoustic step is 18x the explicit viscous
+    # limit here. Measured L2 errors: RK4 0.27 %; the split integrators 1.47 % at cfl 1
+    # (0.65 / 0.30 % at 0.5 / 0.25); with numerics.viscous_merge 3.15 % (1.43 / 0.63 %):
+    # one RKL2 sub-step over dt damps the stiff modes of the wall layers less than two
+    # over dt/2. Dropping the owed half-step (the first half over dt/2 only): 18 %.
+    local rc=0 integ merge tol
+    for v in "rk4 false 0.005" "rk4_rkl2 false 0.02" "leapfrog_rkl2 false 0.02" "leapfrog_rkl2 true 0.04"; do
+        set -- $v; integ=$1; merge=$2; tol=$3
+        solve configs/poiseuille_newtonian.cfg --out "$OUT/startup_${integ}_$merge" --until 0.08 \
+            --set numerics.integrator=$integ --set numerics.viscous_merge=$merge || return 1
+        echo "  $integ, viscous_merge $merge:"
+        local out st
+        out=$("$TESTBIN/check_poiseuille" "$OUT/startup_${integ}_$merge/final.h5" $tol --transient); st=$?
+        echo "$out" | grep "L2 error"
+        [ $st -eq 0 ] || rc=1
+    done
+    return $rc
+}
+
 t_poiseuille_bingham() {
     solve configs/poiseuille_bingham.cfg --out "$OUT/pbingham" && "$TESTBIN/check_poiseuille" "$OUT/pbingham/final.h5" 0.02
 }
@@ -105,10 +128,12 @@ t_surface_shift() {
 t_threads() {
     # a short flume run gives the same bytes with 1 and 2 threads, for each integrator
     local rc=0
-    for integ in rk4 rk4_rkl2 leapfrog_rkl2; do
+    for integ in rk4 rk4_rkl2 leapfrog_rkl2 leapfrog_merge; do
+        local opt=(--set numerics.integrator=$integ)
+        [ $integ = leapfrog_merge ] && opt=(--set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_merge=true)
         for th in 1 2; do
             solve configs/flume.cfg --out "$OUT/threads_${integ}_$th" --dx 0.01 --until 0.25 --threads $th \
-                --set numerics.integrator=$integ --set output.interval=0 || return 1
+                "${opt[@]}" --set output.interval=0 || return 1
         done
         if h5diff -q "$OUT/threads_${integ}_1/final.h5" "$OUT/threads_${integ}_2/final.h5" /particles /particles; then
             echo "  $integ: final.h5 /particles identical for 1 and 2 threads  ok"
@@ -126,10 +151,14 @@ t_outputs_inert() {
     # in the same bytes as one without (before the shifting velocities were kept,
     # leapfrog_rkl2's differed), for each integrator
     local rc=0
-    for integ in rk4 rk4_rkl2 leapfrog_rkl2; do
+    # (leapfrog_merge: leapfrog_rkl2 with numerics.viscous_merge, whose snapshots apply the
+    # owed viscous sub-step to the velocities they write and take it back)
+    for integ in rk4 rk4_rkl2 leapfrog_rkl2 leapfrog_merge; do
+        local opt=(--set numerics.integrator=$integ)
+        [ $integ = leapfrog_merge ] && opt=(--set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_merge=true)
         for oi in 0 0.05; do
             solve configs/flume.cfg --out "$OUT/inert_${integ}_$oi" --dx 0.01 --until 0.25 --threads 1 \
-                --set numerics.integrator=$integ --set output.interval=$oi || return 1
+                "${opt[@]}" --set output.interval=$oi || return 1
         done
         if h5diff -q "$OUT/inert_${integ}_0/final.h5" "$OUT/inert_${integ}_0.05/final.h5" /particles /particles; then
             echo "  $integ: final.h5 /particles identical with and without snapshots  ok"
@@ -164,6 +193,11 @@ t_wall_clamp() {
 t_restart_kill() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" kill; }
 # the same with the leapfrog integrator, whose rates are carried from step to step
 t_restart_leapfrog() { RESTART_INTEGRATOR=leapfrog_rkl2 tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_lf" kill; }
+# and with numerics.viscous_merge, whose checkpoints hold velocities that still owe a viscous sub-step
+t_restart_merge() {
+    RESTART_INTEGRATOR=leapfrog_rkl2 RESTART_SET="--set numerics.viscous_merge=true" \
+        tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_merge" kill
+}
 t_restart_term() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" term; }
 t_restart_damaged() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" damaged; }
 t_restart_config() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" config; }
@@ -209,8 +243,8 @@ t_post_study() { tests/post_study.sh "$BIN" "$OUT/post" study "$TESTBIN"; }
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
-ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog poiseuille_bingham poiseuille_hb
-     dambreak_water surface_shift threads outputs_inert restart_kill restart_leapfrog restart_term restart_damaged restart_config restart_diskfull
+ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog viscous_startup poiseuille_bingham
+     poiseuille_hb dambreak_water surface_shift threads outputs_inert restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
      post_uncertainty gci)
 

@@ -16,7 +16,8 @@
 #
 # Environment: BENCH_STEPS (default 40), BENCH_DX ("0.005 0.0025 0.00215 0.00125": 4k, 16k,
 # 22k (29.5k with its ghosts: the size of issue 6's throughput target),
-# 64k fluid particles), BENCH_INTEGRATORS ("rk4 rk4_rkl2 leapfrog_rkl2"), BENCH_THREADS ("1 2"),
+# 64k fluid particles), BENCH_INTEGRATORS ("rk4 rk4_rkl2 leapfrog_rkl2 leapfrog_merge";
+# leapfrog_merge: leapfrog_rkl2 with numerics.viscous_merge), BENCH_THREADS ("1 2"),
 # BENCH_REPEAT (3: each row is the fastest of that many identical runs).
 set -eu
 cd "$(dirname "$0")/.."
@@ -24,15 +25,17 @@ BIN=${BIN:-bin}
 STEPS=${BENCH_STEPS:-40}
 REPEAT=${BENCH_REPEAT:-3}
 DXS=${BENCH_DX:-0.005 0.0025 0.00215 0.00125}
-INTEGRATORS=${BENCH_INTEGRATORS:-rk4 rk4_rkl2 leapfrog_rkl2}
+INTEGRATORS=${BENCH_INTEGRATORS:-rk4 rk4_rkl2 leapfrog_rkl2 leapfrog_merge}
 THREADS=${BENCH_THREADS:-1 2}
 OUT=$(mktemp -d /tmp/dfsph-bench.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
 
 wall() { awk '$1 == "wall" { print $2 }' "$1/timing.txt"; }
-printf '%-13s %-8s %3s %7s %6s %6s %7s %13s %12s %11s %5s %5s %5s %5s %5s %5s\n' integrator dx thr fluid ghosts \
+printf '%-14s %-8s %3s %7s %6s %6s %7s %13s %12s %11s %5s %5s %5s %5s %5s %5s\n' integrator dx thr fluid ghosts \
     evals wall_s stage_evals/s part_steps/s us/pstep nbr% bnd% grad% rate% visc% intg%
 for integ in $INTEGRATORS; do
+    opt=(--set numerics.integrator="$integ")
+    [ "$integ" = leapfrog_merge ] && opt=(--set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_merge=true)
     for dx in $DXS; do
         for th in $THREADS; do
             # the fastest of REPEAT runs: on a shared (virtual) machine the others are
@@ -40,7 +43,7 @@ for integ in $INTEGRATORS; do
             d="$OUT/$integ-$dx-$th"
             for r in $(seq "$REPEAT"); do
                 "$BIN/dfsph-solve" configs/flume.cfg --out "$d.$r" --dx "$dx" --steps "$STEPS" --threads "$th" \
-                    --set numerics.integrator="$integ" --set output.interval=0 --quiet
+                    "${opt[@]}" --set output.interval=0 --quiet
                 if [ ! -d "$d" ] || awk -v a="$(wall "$d.$r")" -v b="$(wall "$d")" 'BEGIN { exit !(a < b) }'; then
                     rm -rf "$d"; mv "$d.$r" "$d"
                 else
@@ -49,7 +52,7 @@ for integ in $INTEGRATORS; do
             done
             awk -v integ="$integ" -v dx="$dx" -v th="$th" '{v[$1]=$2} END {
                 w=v["wall"]; n=v["fluid"]+v["ghosts"]; ps=v["fluid"]*v["steps"];
-                printf "%-13s %-8s %3d %7d %6d %6d %7.2f %13.3g %12.3g %11.3f %5.1f %5.1f %5.1f %5.1f %5.1f %5.1f\n",
+                printf "%-14s %-8s %3d %7d %6d %6d %7.2f %13.3g %12.3g %11.3f %5.1f %5.1f %5.1f %5.1f %5.1f %5.1f\n",
                     integ, dx, th, v["fluid"], v["ghosts"], v["evaluations"], w, n*v["evaluations"]/w, ps/w, 1e6*w/ps,
                     100*v["time_neighbour"]/w, 100*v["time_boundary"]/w, 100*v["time_gradients"]/w,
                     100*v["time_rates"]/w, 100*v["time_viscous"]/w, 100*v["time_integrate"]/w }' "$d/timing.txt" \
@@ -63,5 +66,5 @@ awk '{ key=$1" "$2; us[key" "$3]=$10; if (!($1 in first)) first[$1]=$2; order[++
      END { for (i=1;i<=n;i++) { k=order[i]; if (seen[k]++) continue; split(k,a," ");
              s = (us[k" 2"] > 0 && us[k" 1"] > 0) ? sprintf("%.2fx", us[k" 1"]/us[k" 2"]) : "-";
              r1 = us[a[1]" "first[a[1]]" 1"]; rel = (r1 > 0 && us[k" 1"] > 0) ? sprintf("%.2f", us[k" 1"]/r1) : "-";
-             printf "  %-13s dx %-8s speed-up %-7s cost/particle-step (1 thread) x %s\n", a[1], a[2], s, rel } }' "$OUT/table"
+             printf "  %-14s dx %-8s speed-up %-7s cost/particle-step (1 thread) x %s\n", a[1], a[2], s, rel } }' "$OUT/table"
 echo "($(nproc) cores, $(git describe --always --dirty 2>/dev/null || echo unknown), $STEPS steps from the release, fastest of $REPEAT runs)"

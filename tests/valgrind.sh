@@ -16,8 +16,9 @@ BIN=${BIN:-bin}
 TESTBIN=${TESTBIN:-build/tests}
 command -v valgrind >/dev/null || { echo "valgrind is not installed (make deps)"; exit 2; }
 [ -z "${SANITIZE:-}" ] || { echo "test-valgrind needs a build without SANITIZE (make clean first)"; exit 2; }
-# the fast tests: each runs in well under a minute under valgrind on 2 cores
-[ $# -gt 0 ] && SEL=("$@") || SEL=(kernel neighbour metrics input_errors restart_config sweep_input post_errors)
+# the fast tests: each runs in about a minute or less under valgrind on 2 cores (viscous_startup:
+# the merged viscous sub-steps, their output synchronisation)
+[ $# -gt 0 ] && SEL=("$@") || SEL=(kernel neighbour metrics input_errors viscous_startup restart_config sweep_input post_errors)
 
 W=$(mktemp -d /tmp/dfsph-valgrind.XXXXXX)
 LOGS=$W/logs

@@ -477,35 +477,3 @@ void sph_viscous_apply_built(struct sim *s, double *dudt, double *dvdt)
     }
     s->n_visc_evals++;
 }
-
-void sph_update_viscosity(struct sim *s)
-{
-    struct particles *pt = &s->pt;
-    const struct kernel *ker = &s->ker;
-    const struct nlist *nl = &s->nl_fluid;
-    const int g0 = pt->n_ghost;
-#pragma omp parallel for schedule(static)
-    for (int i = g0; i < pt->n; i++) {
-        const double xi = pt->x[i], yi = pt->y[i], ui = pt->u[i], vi = pt->v[i];
-        double gux = 0, guy = 0, gvx = 0, gvy = 0;
-        const int row = i - g0;
-        for (int e = nl->start[row]; e < nl->start[row + 1]; e++) {
-            const int j = nl->j[e];
-            const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
-            const double r2 = dx * dx + dy * dy;
-            if (r2 >= ker->rc2)
-                continue;
-            const double F = kernel_f(ker, sqrt(r2)), vj = pt->vol[j];
-            const double gwx = dx * F * vj, gwy = dy * F * vj;
-            const double du = (j < g0 ? pt->uw[j] : pt->u[j]) - ui, dv = (j < g0 ? pt->vw[j] : pt->v[j]) - vi;
-            gux += du * gwx;
-            guy += du * gwy;
-            gvx += dv * gwx;
-            gvy += dv * gwy;
-        }
-        const double *l = &s->lmat[3 * row];
-        const double gd = shear_rate(gux, guy, gvx, gvy, l[0], l[1], l[2]);
-        pt->gdot[i] = gd;
-        pt->eta[i] = rheology_viscosity(&s->rheo, gd, pt->p[i]);
-    }
-}

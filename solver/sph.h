@@ -98,8 +98,4 @@ void sph_viscous_apply(struct sim *s, double *dudt, double *dvdt);
 void sph_viscous_build(struct sim *s);
 void sph_viscous_apply_built(struct sim *s, double *dudt, double *dvdt);
 
-/* Refresh eta (and gdot) from the current velocities without the other pass-1
- * outputs: for the viscous sub-steps. */
-void sph_update_viscosity(struct sim *s);
-
 #endif

@@ -339,7 +339,9 @@ int integrator_sync_begin(struct sim *s)
     if (!w || w->synced || !(w->visc_pending > 0.0))
         return 0;
     const int g = s->pt.n_ghost, nf = s->pt.n_fluid;
-    /* acc[0..1] are scratch of an RK4 step only, free between steps */
+    /* a resumed run can write a file before its first step: the work arrays may not
+     * exist yet. acc[0..1] are scratch of an RK4 step only, free between steps */
+    reserve(w, nf);
     memcpy(w->acc[0], s->pt.u + g, (size_t)nf * sizeof(double));
     memcpy(w->acc[1], s->pt.v + g, (size_t)nf * sizeof(double));
     const int stages = w->last_stages;

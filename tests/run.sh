@@ -196,7 +196,26 @@ t_restart_leapfrog() { RESTART_INTEGRATOR=leapfrog_rkl2 tests/restart.sh "$BIN" 
 # and with numerics.viscous_merge, whose checkpoints hold velocities that still owe a viscous sub-step
 t_restart_merge() {
     RESTART_INTEGRATOR=leapfrog_rkl2 RESTART_SET="--set numerics.viscous_merge=true" \
-        tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_merge" kill
+        tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_merge" kill || return 1
+    # and deterministically the case that crashed once (the work arrays of the owed
+    # sub-step did not exist before the first step): a resume from a checkpoint written
+    # at t = 0.1 s, where a snapshot is due before the resumed run takes a step
+    local d="$OUT/restart_merge/snapfirst" ck
+    solve configs/flume.cfg --out "$d" --dx 0.01 --until 0.12 --set numerics.integrator=leapfrog_rkl2 \
+        --set numerics.viscous_merge=true --set checkpoint.interval=0.05 --set checkpoint.keep=10 \
+        --set output.interval=0.1 || return 1
+    cp -r "$d" "$d.resumed"
+    ck=$(ls "$d.resumed"/checkpoint_*.h5 | sort | tail -n 1)
+    rm -f "$ck" "$d.resumed/final.h5" "$d.resumed"/snap_000001.h5
+    "$SOLVE" configs/flume.cfg --out "$d.resumed" --dx 0.01 --until 0.12 --set numerics.integrator=leapfrog_rkl2 \
+        --set numerics.viscous_merge=true --set checkpoint.interval=0.05 --set checkpoint.keep=10 \
+        --set output.interval=0.1 --quiet --resume || { echo "  resume from the t = 0.1 s checkpoint failed  FAIL"; return 1; }
+    if h5diff -q "$d/final.h5" "$d.resumed/final.h5" /particles /particles &&
+        h5diff -q "$d/snap_000001.h5" "$d.resumed/snap_000001.h5" /particles /particles; then
+        echo "  resumed at t = 0.1 s with a snapshot due first: snapshot and final.h5 the same bytes  ok"
+    else
+        echo "  resumed at t = 0.1 s: snapshot or final.h5 differ  FAIL"; return 1
+    fi
 }
 t_restart_term() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" term; }
 t_restart_damaged() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" damaged; }

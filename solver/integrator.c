@@ -451,7 +451,7 @@ static void leapfrog_rkl2_step(struct sim *s, double t_stop)
     reserve(w, s->pt.n_fluid);
     if (!w->have_lag) {
         s->t_eval = s->t;
-        sph_evaluate(s, EVAL_VISCOSITY | EVAL_VISC_MATRIX);
+        sph_evaluate(s, EVAL_VISCOSITY);
         s->mls_version = s->state_version;
         leapfrog_keep_rates(s);
     }
@@ -487,7 +487,7 @@ static void leapfrog_rkl2_step(struct sim *s, double t_stop)
         s->timer[TIMER_INTEGRATE] += wall_time() - t0;
 
         s->t_eval = s->t + dt;
-        sph_evaluate(s, EVAL_VISCOSITY | EVAL_VISC_MATRIX);
+        sph_evaluate(s, EVAL_VISCOSITY);
         s->mls_version = s->state_version; /* the ghosts are current: nothing moves until the next drift */
         leapfrog_keep_rates(s);
 

@@ -216,17 +216,15 @@ struct rate_i {
 };
 
 /* Pass 2, pair (i, j); `ghost` is a constant in each caller's loop. */
-/* Returns 0 for a pair beyond 2h, else 1 with the kernel factor F in *f. */
-PAIR_INLINE int rate_pair(const struct sim *s, struct rate_acc *a, const struct rate_i *p, const int j,
-                          const int ghost, const int viscous, const int monaghan, double *f)
+PAIR_INLINE void rate_pair(const struct sim *s, struct rate_acc *a, const struct rate_i *p, const int j,
+                           const int ghost, const int viscous, const int monaghan)
 {
     const struct particles *pt = &s->pt;
     const double dx = grid_dx(&s->grid, p->xi - pt->x[j]), dy = p->yi - pt->y[j];
     const double r2 = dx * dx + dy * dy;
     if (r2 >= s->ker.rc2)
-        return 0;
+        return;
     const double F = kernel_f(&s->ker, sqrt(r2)), vj = pt->vol[j], FV = F * vj;
-    *f = F;
     const double gwx = dx * FV, gwy = dy * FV; /* grad_i W_ij V_j */
     const double uj = pt->u[j], vjv = pt->v[j], rhoj = pt->rho[j];
     /* pressure */
@@ -252,19 +250,9 @@ PAIR_INLINE int rate_pair(const struct sim *s, struct rate_acc *a, const struct 
         const double uwj = ghost ? pt->uw[j] : uj, vwj = ghost ? pt->vw[j] : vjv;
         visc_pair(monaghan, ebar, F, vj, dx, dy, r2, p->ui - uwj, p->vi - vwj, &a->vx, &a->vy, &a->gxs, &a->gys);
     }
-    return 1;
 }
 
-/* One entry of the viscous matrix (sph_viscous_build's arithmetic, the same bits). */
-static inline double visc_matrix_entry(double etai, double etaj, double F, double volj, double inv_rho)
-{
-    const double ebar = harmonic_mean(etai, etaj);
-    return 2.0 * ebar * F * volj * inv_rho;
-}
-
-static void visc_matrix_reserve(struct sim *s);
-
-void sph_rates(struct sim *s, int viscous, int matrix)
+void sph_rates(struct sim *s, int viscous)
 {
     struct particles *pt = &s->pt;
     const struct params *par = &s->par;
@@ -276,11 +264,7 @@ void sph_rates(struct sim *s, int viscous, int matrix)
     double gx, gy;
     sim_gravity(s, &gx, &gy);
     struct rates *k = &s->k;
-    struct visc_matrix *vm = &s->vm;
     double amax2 = 0.0, vrate = 0.0, etamax = 0.0;
-    matrix = matrix && !viscous && !monaghan;
-    if (matrix)
-        visc_matrix_reserve(s);
 
 #pragma omp parallel for schedule(dynamic, 64) reduction(max : amax2, vrate, etamax)
     for (int i = g0; i < pt->n; i++) {
@@ -288,41 +272,16 @@ void sph_rates(struct sim *s, int viscous, int matrix)
                                  pt->sux[i], pt->suy[i], pt->grx[i], pt->gry[i], pt->eta[i]};
         struct rate_acc a = {0};
         const int row = i - g0;
-        double F, msum = 0.0;
         if (viscous) {
             for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                rate_pair(s, &a, &p, nl->j[e], 1, 1, monaghan, &F);
+                rate_pair(s, &a, &p, nl->j[e], 1, 1, monaghan);
             for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                rate_pair(s, &a, &p, nl->j[e], 0, 1, monaghan, &F);
-        } else if (matrix) {
-            /* the viscous matrix of the frozen state this evaluation leaves (sph_viscous_build),
-             * from the kernel factors this pass computes anyway */
-            const double inv_rho_m = 1.0 / pt->rho[i];
-            int out = nl->start[row];
-            vm->start[row] = out;
-            for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                if (rate_pair(s, &a, &p, nl->j[e], 1, 0, 0, &F)) {
-                    const int j = nl->j[e];
-                    const double c = visc_matrix_entry(p.etai, p.etai, F, pt->vol[j], inv_rho_m);
-                    vm->j[out] = j;
-                    vm->c[out++] = c;
-                    msum -= c;
-                }
-            vm->mid[row] = out;
-            for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                if (rate_pair(s, &a, &p, nl->j[e], 0, 0, 0, &F)) {
-                    const int j = nl->j[e];
-                    const double c = visc_matrix_entry(p.etai, pt->eta[j], F, pt->vol[j], inv_rho_m);
-                    vm->j[out] = j;
-                    vm->c[out++] = c;
-                    msum -= c;
-                }
-            vm->end[row] = out;
+                rate_pair(s, &a, &p, nl->j[e], 0, 1, monaghan);
         } else {
             for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                rate_pair(s, &a, &p, nl->j[e], 1, 0, 0, &F);
+                rate_pair(s, &a, &p, nl->j[e], 1, 0, 0);
             for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                rate_pair(s, &a, &p, nl->j[e], 0, 0, 0, &F);
+                rate_pair(s, &a, &p, nl->j[e], 0, 0, 0);
         }
         const double inv_rho = 1.0 / p.rhoi;
         /* ALE terms: sum [u_j d_j + u_i d_i] - u_i sum (d_j - d_i) = sum u_j d_j + u_i (2 di - dj) */
@@ -340,7 +299,7 @@ void sph_rates(struct sim *s, int viscous, int matrix)
         if (a2 > amax2)
             amax2 = a2;
         double gr = 2.0 * (a.gxs > a.gys ? a.gxs : a.gys) * inv_rho; /* Gershgorin: centre + radius */
-        s->gersh[row] = matrix ? 2.0 * msum : gr;
+        s->gersh[row] = gr;
         if (gr > vrate)
             vrate = gr;
         if (p.etai > etamax)
@@ -349,8 +308,6 @@ void sph_rates(struct sim *s, int viscous, int matrix)
     s->stats.amax = sqrt(amax2);
     s->stats.visc_rate = vrate;
     s->stats.eta_max = etamax;
-    if (matrix)
-        vm->rows = pt->n_fluid;
 }
 
 /* The continuity equation's velocity part alone, for the current velocities at
@@ -397,18 +354,13 @@ void sph_evaluate(struct sim *s, int flags)
     double t2 = wall_time();
     sph_gradients(s, s->par.shift_umax > 0.0 ? s->par.shift_umax : umax, (flags & (EVAL_VISCOUS | EVAL_VISCOSITY)) != 0);
     double t3 = wall_time();
-    sph_rates(s, viscous, (flags & EVAL_VISC_MATRIX) != 0);
+    sph_rates(s, viscous);
     double t4 = wall_time();
     s->timer[TIMER_NEIGHBOUR] += t1 - t0;
     s->timer[TIMER_BOUNDARY] += t2 - t1;
     s->timer[TIMER_GRADIENTS] += t3 - t2;
     s->timer[TIMER_RATES] += t4 - t3;
     s->n_evals++;
-    if ((flags & EVAL_VISC_MATRIX) && !viscous && s->par.viscous_form == VISCOUS_MORRIS) {
-        s->vm.built = 1; /* valid until the particles or the viscosities change (integrator.c) */
-        s->vm.built_version = s->state_version;
-        s->vm.built_evals = s->n_evals;
-    }
 }
 
 void sph_viscous_apply(struct sim *s, double *dudt, double *dvdt)
@@ -448,45 +400,7 @@ void sph_viscous_build(struct sim *s)
     const struct kernel *ker = &s->ker;
     const struct nlist *nl = &s->nl_fluid;
     struct visc_matrix *vm = &s->vm;
-    const int g0 = pt->n_ghost;
-    visc_matrix_reserve(s);
-    /* a row lives in its neighbour-list slots, compacted to the pairs within 2h */
-#pragma omp parallel for schedule(dynamic, 64)
-    for (int i = g0; i < pt->n; i++) {
-        const int row = i - g0;
-        const double xi = pt->x[i], yi = pt->y[i], etai = pt->eta[i], inv_rho = 1.0 / pt->rho[i];
-        double sum = 0.0;
-        int out = nl->start[row];
-        vm->start[row] = out;
-        for (int e = nl->start[row]; e < nl->start[row + 1]; e++) {
-            if (e == nl->mid[row])
-                vm->mid[row] = out;
-            const int j = nl->j[e];
-            const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
-            const double r2 = dx * dx + dy * dy;
-            if (r2 >= ker->rc2)
-                continue;
-            const double c = visc_matrix_entry(etai, j < g0 ? etai : pt->eta[j], kernel_f(ker, sqrt(r2)), pt->vol[j],
-                                               inv_rho);
-            vm->j[out] = j;
-            vm->c[out] = c;
-            out++;
-            sum -= c;
-        }
-        if (nl->mid[row] == nl->start[row + 1])
-            vm->mid[row] = out;
-        vm->end[row] = out;
-        s->gersh[row] = 2.0 * sum;
-    }
-    vm->rows = pt->n_fluid;
-}
-
-/* Room for the viscous matrix: rows and one entry per neighbour-list slot. */
-static void visc_matrix_reserve(struct sim *s)
-{
-    const struct nlist *nl = &s->nl_fluid;
-    struct visc_matrix *vm = &s->vm;
-    const int nf = s->pt.n_fluid;
+    const int g0 = pt->n_ghost, nf = pt->n_fluid;
     if (nf + 1 > vm->cap_rows) {
         free(vm->start);
         free(vm->mid);
@@ -508,6 +422,35 @@ static void visc_matrix_reserve(struct sim *s)
         fprintf(stderr, "dfsph: out of memory\n");
         exit(1);
     }
+    /* a row lives in its neighbour-list slots, compacted to the pairs within 2h */
+#pragma omp parallel for schedule(dynamic, 64)
+    for (int i = g0; i < pt->n; i++) {
+        const int row = i - g0;
+        const double xi = pt->x[i], yi = pt->y[i], etai = pt->eta[i], inv_rho = 1.0 / pt->rho[i];
+        double sum = 0.0;
+        int out = nl->start[row];
+        vm->start[row] = out;
+        for (int e = nl->start[row]; e < nl->start[row + 1]; e++) {
+            if (e == nl->mid[row])
+                vm->mid[row] = out;
+            const int j = nl->j[e];
+            const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
+            const double r2 = dx * dx + dy * dy;
+            if (r2 >= ker->rc2)
+                continue;
+            const double ebar = harmonic_mean(etai, j < g0 ? etai : pt->eta[j]);
+            const double c = 2.0 * ebar * kernel_f(ker, sqrt(r2)) * pt->vol[j] * inv_rho;
+            vm->j[out] = j;
+            vm->c[out] = c;
+            out++;
+            sum -= c;
+        }
+        if (nl->mid[row] == nl->start[row + 1])
+            vm->mid[row] = out;
+        vm->end[row] = out;
+        s->gersh[row] = 2.0 * sum;
+    }
+    vm->rows = nf;
 }
 
 void sph_viscous_apply_built(struct sim *s, double *dudt, double *dvdt)

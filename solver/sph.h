@@ -66,10 +66,8 @@ double sph_fluid_eos(struct sim *s);
 void sph_gradients(struct sim *s, double u_max, int strain);
 
 /* Pass 2: rates into s->k, statistics into s->stats. viscous = 0 leaves out the
- * viscous term (it is then integrated separately, integrator.h); with viscous = 0
- * and matrix = 1 (morris form) it also builds the viscous matrix of the state it
- * evaluates, as sph_viscous_build would (the same bits), from its own kernel factors. */
-void sph_rates(struct sim *s, int viscous, int matrix);
+ * viscous term (it is then integrated separately, integrator.h). */
+void sph_rates(struct sim *s, int viscous);
 
 /* The velocity-divergence part of the density rate, out[k] = -rho_i sum_j (u_j - u_i)
  * . grad_i W_ij V_j (the ghosts' impermeable velocities), for the current velocities
@@ -84,10 +82,6 @@ void sph_velocity_divergence(struct sim *s, double *out);
  * integrators need them only at some stages). */
 #define EVAL_VISCOUS 1
 #define EVAL_VISCOSITY 2
-/* EVAL_VISC_MATRIX: the rates pass also builds the viscous matrix (s->vm, marked
- * valid for this state): for an integrator whose next viscous sub-step starts from
- * the evaluated state (leapfrog_rkl2) */
-#define EVAL_VISC_MATRIX 4
 void sph_evaluate(struct sim *s, int flags);
 
 /*

@@ -29,7 +29,9 @@
  *
  *   numerics.viscous_merge (split integrators): the last viscous half of a step and
  *         the first of the next done as one RKL2 sub-step over (dt_n + dt_{n+1})/2:
- *         the same splitting, ~0.71x the RKL2 stages (s ~ sqrt(tau lambda)).
+ *         the same splitting, ~0.71x the RKL2 stages (s ~ sqrt(tau lambda)); measured:
+ *         twice the RKL2 error of a viscous start-up at the same dt (test
+ *         viscous_startup) and a narrower time-step margin with the leapfrog.
  *
  * An integrator does one step; sim_step() (sim.h) does what follows every step
  * (outflow, periodic wrap, blow-up checks).

@@ -333,11 +333,11 @@ static void last_viscous_half(struct sim *s, double dt)
     viscous_substep(s, 0.5 * dt);
 }
 
-int integrator_sync_begin(struct sim *s)
+void integrator_sync_begin(struct sim *s)
 {
     struct integ *w = s->integ;
     if (!w || w->synced || !(w->visc_pending > 0.0))
-        return 0;
+        return;
     const int g = s->pt.n_ghost, nf = s->pt.n_fluid;
     /* a resumed run can write a file before its first step: the work arrays may not
      * exist yet. acc[0..1] are scratch of an RK4 step only, free between steps */
@@ -349,7 +349,6 @@ int integrator_sync_begin(struct sim *s)
     viscous_substep(s, w->visc_pending);
     w->last_stages = stages;
     w->synced = 1;
-    return 1;
 }
 
 void integrator_sync_end(struct sim *s)

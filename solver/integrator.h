@@ -49,10 +49,10 @@ void integrator_step(struct sim *s, double t_stop);
 
 /* numerics.viscous_merge: between two steps the velocities lack the owed viscous
  * half-step (integrator.c, first_viscous_half). sync_begin applies it to the live
- * velocities (returns 1 if it did), sync_end restores them: wrap every reader of
+ * velocities, sync_end restores them: wrap every reader of
  * velocities (monitors, snapshots, final.h5) in the pair; never a checkpoint, which
  * saves the owed state. No-ops without an owed sub-step. */
-int integrator_sync_begin(struct sim *s);
+void integrator_sync_begin(struct sim *s);
 void integrator_sync_end(struct sim *s);
 
 /* RKL2 stages of the last viscous sub-step (0 for unsplit integrators). */

@@ -9,8 +9,8 @@
  *     u(s) = a^(1/N) N/(N+1) [L^((N+1)/N) - (L - min(s, L))^((N+1)/N)]
  *
  * With --transient (Newtonian only): the start-up from rest at the file's time t,
- * the sine series of the diffusion equation with the steady profile as its limit
- * (e.g. Batchelor 1967, §4.3; each mode decays on its own):
+ * u_t = g + nu u_ss with u = 0 at s = 0, d and u(s, 0) = 0, solved by separation of
+ * variables (the steady profile's sine series; each mode relaxes on its own):
  *     u(s, t) = sum_{k odd} 4 g d^2 / (nu pi^3 k^3) sin(k pi s / d) [1 - exp(-k^2 pi^2 nu t / d^2)]
  * which tests the time integration of the viscous term (the RKL2 sub-steps of the
  * split integrators) where the steady state cannot.

@@ -22,6 +22,11 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 solve() { "$SOLVE" "$@" --quiet; }
+# the --set options of an integrator name; leapfrog_merge: leapfrog_rkl2 with numerics.viscous_merge
+integrator_opts() {
+    if [ "$1" = leapfrog_merge ]; then echo "--set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_merge=true"
+    else echo "--set numerics.integrator=$1"; fi
+}
 
 # ---------------------------------------------------------------- the tests
 
@@ -129,8 +134,7 @@ t_threads() {
     # a short flume run gives the same bytes with 1 and 2 threads, for each integrator
     local rc=0
     for integ in rk4 rk4_rkl2 leapfrog_rkl2 leapfrog_merge; do
-        local opt=(--set numerics.integrator=$integ)
-        [ $integ = leapfrog_merge ] && opt=(--set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_merge=true)
+        local opt; read -ra opt <<<"$(integrator_opts $integ)"
         for th in 1 2; do
             solve configs/flume.cfg --out "$OUT/threads_${integ}_$th" --dx 0.01 --until 0.25 --threads $th \
                 "${opt[@]}" --set output.interval=0 || return 1
@@ -154,8 +158,7 @@ t_outputs_inert() {
     # (leapfrog_merge: leapfrog_rkl2 with numerics.viscous_merge, whose snapshots apply the
     # owed viscous sub-step to the velocities they write and take it back)
     for integ in rk4 rk4_rkl2 leapfrog_rkl2 leapfrog_merge; do
-        local opt=(--set numerics.integrator=$integ)
-        [ $integ = leapfrog_merge ] && opt=(--set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_merge=true)
+        local opt; read -ra opt <<<"$(integrator_opts $integ)"
         for oi in 0 0.05; do
             solve configs/flume.cfg --out "$OUT/inert_${integ}_$oi" --dx 0.01 --until 0.25 --threads 1 \
                 "${opt[@]}" --set output.interval=$oi || return 1

@@ -9,6 +9,7 @@
 #include "integrator.h"
 #include "scene.h"
 #include "sim.h"
+#include "sph.h"
 #include "timestep.h"
 
 double wall_time(void)
@@ -78,6 +79,8 @@ void sim_prepare(struct sim *s)
     s->lists_valid = 0;
     s->state_version = 1;
     s->mls_version = 0;
+    const char *pc_mode = getenv("DFSPH_PAIR_CACHE");
+    s->pc.rebuild = pc_mode && strcmp(pc_mode, "rebuild") == 0;
     integrator_init(s);
 }
 
@@ -101,6 +104,11 @@ void sim_free(struct sim *s)
     free(s->vm.end);
     free(s->vm.j);
     free(s->vm.c);
+    free(s->pc.mid);
+    free(s->pc.end);
+    free(s->pc.j);
+    free(s->pc.f);
+    free(s->pc.stale);
     double **f[6] = {&s->k.dx, &s->k.dy, &s->k.du, &s->k.dv, &s->k.drho, &s->k.ddiv};
     for (int c = 0; c < 6; c++)
         free(*f[c]);
@@ -283,11 +291,13 @@ static void wall_clamp(struct sim *s)
                 default: pt->y[i] = w->y1 + d[3]; if (pt->v[i] < 0.0) pt->v[i] = 0.0; break;
                 }
                 moved++;
+                sph_pairs_moved(s, i);
             }
         }
     if (moved) {
         s->n_wall_clamps += moved;
         s->state_version++;
+        sph_pairs_follow(s, s->state_version - 1);
     }
 }
 

@@ -38,6 +38,28 @@ struct visc_matrix {
     int64_t built_version, built_evals;
 };
 
+/* The pairs within 2h and their kernel factor F(r_ij) (kernel.h), as the last
+ * gradients pass found them, for the pair loops that follow at the same positions
+ * (rates pass, velocity divergence, viscous matrix build; sph.c). Row i (fluid
+ * particle i) lives in its neighbour-list slots: ghosts [nl_fluid.start[i], mid[i]),
+ * fluid [mid[i], end[i]). Why: those loops recomputed the distance, the square root
+ * and the kernel of every list entry, 31 % of which (skin 0.4 h) lie beyond 2h; the
+ * values are the same bits, so results are unchanged. Valid while version equals
+ * state_version; rows whose particle or neighbour the wall clamp moved are listed
+ * as stale and recomputed before the next use (sph_pairs_moved). */
+struct pair_cache {
+    int *mid, *end;
+    int cap_rows;
+    int *j;
+    double *f;
+    size_t cap;
+    int *stale; /* rows to recompute, n_stale of them (duplicates allowed) */
+    int n_stale;
+    int64_t version; /* state_version it holds (0: none) */
+    int rebuild;     /* recompute every row at each use (environment DFSPH_PAIR_CACHE=rebuild,
+                        for tests: the stale-row bookkeeping must give the same bits) */
+};
+
 /* What the last rate evaluation measured, for the time step. */
 struct eval_stats {
     double umax;      /* largest fluid speed, m/s */
@@ -94,6 +116,7 @@ struct sim {
     int mls_cap_rows;
     double *lmat;          /* per fluid particle: L = B^-1 as (l00, l01, l11) */
     struct visc_matrix vm; /* viscous operator of the current viscous sub-step */
+    struct pair_cache pc;  /* pairs within 2h at the positions of the last gradients pass */
     double *gersh;         /* per-fluid-particle Gershgorin row sum of the viscous operator, 1/s */
     void *integ;           /* integrator work (integrator.c) */
 
@@ -106,6 +129,8 @@ struct sim {
     int64_t n_evals;       /* full rate evaluations */
     int64_t n_visc_evals;  /* viscous operator applications (split integrators) */
     int64_t n_wall_clamps; /* fluid particles put back out of a solid (numerics.wall_clamp) */
+    int64_t n_pair_fills;  /* pair-cache fills outside a gradients pass (all rows) */
+    int64_t n_pair_rows;   /* pair-cache rows recomputed after a wall clamp */
     double timer[TIMER_COUNT];
     double dt;             /* last time step, s */
     int dt_limit;          /* which limit set it (timestep.h) */

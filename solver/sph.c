@@ -72,6 +72,106 @@ static inline double harmonic_mean(double a, double b)
 
 #define PAIR_INLINE static inline __attribute__((always_inline))
 
+/* ------------------------------------------------------------ the pair cache (sim.h) */
+
+static void *xrealloc(void *p, size_t n)
+{
+    void *q = realloc(p, n ? n : 1);
+    if (!q) {
+        fprintf(stderr, "dfsph: out of memory (%zu bytes)\n", n);
+        exit(1);
+    }
+    return q;
+}
+
+static void pairs_reserve(struct sim *s)
+{
+    struct pair_cache *pc = &s->pc;
+    const int nf = s->pt.n_fluid;
+    if (nf + 1 > pc->cap_rows) {
+        pc->cap_rows = nf + 1;
+        pc->mid = xrealloc(pc->mid, (size_t)pc->cap_rows * sizeof(int));
+        pc->end = xrealloc(pc->end, (size_t)pc->cap_rows * sizeof(int));
+        pc->stale = xrealloc(pc->stale, (size_t)pc->cap_rows * sizeof(int));
+    }
+    const size_t need = (size_t)s->nl_fluid.start[nf];
+    if (need > pc->cap) {
+        pc->cap = need + need / 4;
+        pc->j = xrealloc(pc->j, pc->cap * sizeof(int));
+        pc->f = xrealloc(pc->f, pc->cap * sizeof(double));
+    }
+}
+
+/* Row `row` of the cache from its neighbour list at the current positions: the
+ * same test and arithmetic as grad_pair, so the same bits. */
+static void pairs_fill_row(struct sim *s, int row)
+{
+    const struct particles *pt = &s->pt;
+    const struct nlist *nl = &s->nl_fluid;
+    struct pair_cache *pc = &s->pc;
+    const int i = pt->n_ghost + row;
+    const double xi = pt->x[i], yi = pt->y[i];
+    int out = nl->start[row];
+    for (int e = nl->start[row]; e < nl->start[row + 1]; e++) {
+        if (e == nl->mid[row])
+            pc->mid[row] = out;
+        const int j = nl->j[e];
+        const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= s->ker.rc2)
+            continue;
+        pc->j[out] = j;
+        pc->f[out] = kernel_f(&s->ker, sqrt(r2));
+        out++;
+    }
+    if (nl->mid[row] == nl->start[row + 1])
+        pc->mid[row] = out;
+    pc->end[row] = out;
+}
+
+/* Make the cache hold the pairs of the current positions (lists must be valid). */
+static void pairs_ensure(struct sim *s)
+{
+    struct pair_cache *pc = &s->pc;
+    if (pc->version != s->state_version || pc->rebuild) {
+        pairs_reserve(s);
+#pragma omp parallel for schedule(dynamic, 64)
+        for (int row = 0; row < s->pt.n_fluid; row++)
+            pairs_fill_row(s, row);
+        pc->version = s->state_version;
+        s->n_pair_fills++;
+    } else {
+        for (int k = 0; k < pc->n_stale; k++) /* a few particles moved by the wall clamp */
+            pairs_fill_row(s, pc->stale[k]);
+        s->n_pair_rows += pc->n_stale;
+    }
+    pc->n_stale = 0;
+}
+
+void sph_pairs_moved(struct sim *s, int i)
+{
+    struct pair_cache *pc = &s->pc;
+    if (pc->version != s->state_version)
+        return;
+    const struct nlist *nl = &s->nl_fluid;
+    const int g0 = s->pt.n_ghost, row = i - g0;
+    /* the rows holding i are those of i's fluid neighbours (the lists are symmetric) */
+    const int need = 1 + nl->start[row + 1] - nl->mid[row];
+    if (pc->n_stale + need > pc->cap_rows) {
+        pc->version = 0; /* many moved: recompute every row */
+        return;
+    }
+    pc->stale[pc->n_stale++] = row;
+    for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
+        pc->stale[pc->n_stale++] = nl->j[e] - g0;
+}
+
+void sph_pairs_follow(struct sim *s, int64_t old_version)
+{
+    if (s->pc.version == old_version)
+        s->pc.version = s->state_version;
+}
+
 /* Sums of the gradients pass for one particle. */
 struct grad_acc {
     double b00, b01, b11, gsx, gsy, grx, gry, gux, guy, gvx, gvy, shx, shy;
@@ -80,7 +180,7 @@ struct grad_acc {
 /* Pass 1, pair (i, j); `ghost` is a constant in each caller's loop. */
 PAIR_INLINE void grad_pair(const struct sim *s, struct grad_acc *a, const int j, const int ghost, const int strain,
                            const double xi, const double yi, const double ui, const double vi, const double rhoi,
-                           const int do_shift, const double inv_wdx, const double R, const double nexp)
+                           const int do_shift, const double inv_wdx, const double R, const double nexp, int *out)
 {
     const struct particles *pt = &s->pt;
     const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
@@ -88,6 +188,9 @@ PAIR_INLINE void grad_pair(const struct sim *s, struct grad_acc *a, const int j,
     if (r2 >= s->ker.rc2)
         return;
     const double r = sqrt(r2), F = kernel_f(&s->ker, r), vj = pt->vol[j];
+    s->pc.j[*out] = j; /* the pair cache for the passes that follow (sim.h) */
+    s->pc.f[*out] = F;
+    (*out)++;
     const double gwx = dx * F * vj, gwy = dy * F * vj; /* grad_i W_ij V_j */
     a->b00 -= dx * gwx;
     a->b01 -= dx * gwy;
@@ -128,23 +231,29 @@ void sph_gradients(struct sim *s, double u_max, int strain)
     const double shift_scale = -u_max * 2.0 * ker->h, shift_cap = 0.5 * u_max;
     const double inv_wdx = 1.0 / s->w_dx, R = par->shift_r, nexp = par->shift_n;
     const int do_shift = par->shifting && u_max > 0.0;
+    struct pair_cache *pc = &s->pc;
+    pairs_reserve(s);
 
 #pragma omp parallel for schedule(dynamic, 64)
     for (int i = g0; i < pt->n; i++) {
         const double xi = pt->x[i], yi = pt->y[i], ui = pt->u[i], vi = pt->v[i], rhoi = pt->rho[i];
         struct grad_acc a = {0};
         const int row = i - g0;
+        int out = nl->start[row];
         if (strain) {
             for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                grad_pair(s, &a, nl->j[e], 1, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+                grad_pair(s, &a, nl->j[e], 1, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, &out);
+            pc->mid[row] = out;
             for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                grad_pair(s, &a, nl->j[e], 0, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+                grad_pair(s, &a, nl->j[e], 0, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, &out);
         } else {
             for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                grad_pair(s, &a, nl->j[e], 1, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+                grad_pair(s, &a, nl->j[e], 1, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, &out);
+            pc->mid[row] = out;
             for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                grad_pair(s, &a, nl->j[e], 0, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+                grad_pair(s, &a, nl->j[e], 0, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, &out);
         }
+        pc->end[row] = out;
         const double lam = eig_min(a.b00, a.b01, a.b11);
         double l00 = 1, l01 = 0, l11 = 1;
         const double det = a.b00 * a.b11 - a.b01 * a.b01;
@@ -196,6 +305,8 @@ void sph_gradients(struct sim *s, double u_max, int strain)
         pt->sux[i] = sx;
         pt->suy[i] = sy;
     }
+    pc->version = s->state_version;
+    pc->n_stale = 0;
 }
 
 /* Sums of the rates pass for one particle. Terms linear in a quantity of particle i
@@ -217,14 +328,12 @@ struct rate_i {
 
 /* Pass 2, pair (i, j); `ghost` is a constant in each caller's loop. */
 PAIR_INLINE void rate_pair(const struct sim *s, struct rate_acc *a, const struct rate_i *p, const int j,
-                           const int ghost, const int viscous, const int monaghan)
+                           const double F, const int ghost, const int viscous, const int monaghan)
 {
     const struct particles *pt = &s->pt;
     const double dx = grid_dx(&s->grid, p->xi - pt->x[j]), dy = p->yi - pt->y[j];
     const double r2 = dx * dx + dy * dy;
-    if (r2 >= s->ker.rc2)
-        return;
-    const double F = kernel_f(&s->ker, sqrt(r2)), vj = pt->vol[j], FV = F * vj;
+    const double vj = pt->vol[j], FV = F * vj;
     const double gwx = dx * FV, gwy = dy * FV; /* grad_i W_ij V_j */
     const double uj = pt->u[j], vjv = pt->v[j], rhoj = pt->rho[j];
     /* pressure */
@@ -265,6 +374,8 @@ void sph_rates(struct sim *s, int viscous)
     sim_gravity(s, &gx, &gy);
     struct rates *k = &s->k;
     double amax2 = 0.0, vrate = 0.0, etamax = 0.0;
+    pairs_ensure(s); /* a no-op after sph_gradients */
+    const struct pair_cache *pc = &s->pc;
 
 #pragma omp parallel for schedule(dynamic, 64) reduction(max : amax2, vrate, etamax)
     for (int i = g0; i < pt->n; i++) {
@@ -273,15 +384,15 @@ void sph_rates(struct sim *s, int viscous)
         struct rate_acc a = {0};
         const int row = i - g0;
         if (viscous) {
-            for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                rate_pair(s, &a, &p, nl->j[e], 1, 1, monaghan);
-            for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                rate_pair(s, &a, &p, nl->j[e], 0, 1, monaghan);
+            for (int e = nl->start[row]; e < pc->mid[row]; e++)
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 1, 1, monaghan);
+            for (int e = pc->mid[row]; e < pc->end[row]; e++)
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, 1, monaghan);
         } else {
-            for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                rate_pair(s, &a, &p, nl->j[e], 1, 0, 0);
-            for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                rate_pair(s, &a, &p, nl->j[e], 0, 0, 0);
+            for (int e = nl->start[row]; e < pc->mid[row]; e++)
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 1, 0, 0);
+            for (int e = pc->mid[row]; e < pc->end[row]; e++)
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, 0, 0);
         }
         const double inv_rho = 1.0 / p.rhoi;
         /* ALE terms: sum [u_j d_j + u_i d_i] - u_i sum (d_j - d_i) = sum u_j d_j + u_i (2 di - dj) */
@@ -312,15 +423,12 @@ void sph_rates(struct sim *s, int viscous)
 
 /* The continuity equation's velocity part alone, for the current velocities at
  * frozen positions and volumes; the same pair arithmetic as rate_pair's div sum. */
-PAIR_INLINE double div_pair(const struct sim *s, const int j, const double xi, const double yi, const double ui,
-                            const double vi)
+PAIR_INLINE double div_pair(const struct sim *s, const int j, const double F, const double xi, const double yi,
+                            const double ui, const double vi)
 {
     const struct particles *pt = &s->pt;
     const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= s->ker.rc2)
-        return 0.0;
-    const double FV = kernel_f(&s->ker, sqrt(r2)) * pt->vol[j];
+    const double FV = F * pt->vol[j];
     return (pt->u[j] - ui) * (dx * FV) + (pt->v[j] - vi) * (dy * FV);
 }
 
@@ -330,13 +438,15 @@ void sph_velocity_divergence(struct sim *s, double *out)
     const struct nlist *nl = &s->nl_fluid;
     const int g0 = pt->n_ghost;
     double t0 = wall_time();
+    pairs_ensure(s);
+    const struct pair_cache *pc = &s->pc;
 #pragma omp parallel for schedule(dynamic, 64)
     for (int i = g0; i < pt->n; i++) {
         const double xi = pt->x[i], yi = pt->y[i], ui = pt->u[i], vi = pt->v[i];
         const int row = i - g0;
         double div = 0.0;
-        for (int e = nl->start[row]; e < nl->start[row + 1]; e++)
-            div += div_pair(s, nl->j[e], xi, yi, ui, vi);
+        for (int e = nl->start[row]; e < pc->end[row]; e++)
+            div += div_pair(s, pc->j[e], pc->f[e], xi, yi, ui, vi);
         out[row] = -pt->rho[i] * div;
     }
     s->timer[TIMER_RATES] += wall_time() - t0;
@@ -397,7 +507,6 @@ void sph_viscous_apply(struct sim *s, double *dudt, double *dvdt)
 void sph_viscous_build(struct sim *s)
 {
     struct particles *pt = &s->pt;
-    const struct kernel *ker = &s->ker;
     const struct nlist *nl = &s->nl_fluid;
     struct visc_matrix *vm = &s->vm;
     const int g0 = pt->n_ghost, nf = pt->n_fluid;
@@ -422,32 +531,25 @@ void sph_viscous_build(struct sim *s)
         fprintf(stderr, "dfsph: out of memory\n");
         exit(1);
     }
-    /* a row lives in its neighbour-list slots, compacted to the pairs within 2h */
+    /* a row lives in its neighbour-list slots: those of the pair cache */
+    pairs_ensure(s);
+    const struct pair_cache *pc = &s->pc;
 #pragma omp parallel for schedule(dynamic, 64)
     for (int i = g0; i < pt->n; i++) {
         const int row = i - g0;
-        const double xi = pt->x[i], yi = pt->y[i], etai = pt->eta[i], inv_rho = 1.0 / pt->rho[i];
+        const double etai = pt->eta[i], inv_rho = 1.0 / pt->rho[i];
         double sum = 0.0;
-        int out = nl->start[row];
-        vm->start[row] = out;
-        for (int e = nl->start[row]; e < nl->start[row + 1]; e++) {
-            if (e == nl->mid[row])
-                vm->mid[row] = out;
-            const int j = nl->j[e];
-            const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
-            const double r2 = dx * dx + dy * dy;
-            if (r2 >= ker->rc2)
-                continue;
+        vm->start[row] = nl->start[row];
+        vm->mid[row] = pc->mid[row];
+        vm->end[row] = pc->end[row];
+        for (int e = nl->start[row]; e < pc->end[row]; e++) {
+            const int j = pc->j[e];
             const double ebar = harmonic_mean(etai, j < g0 ? etai : pt->eta[j]);
-            const double c = 2.0 * ebar * kernel_f(ker, sqrt(r2)) * pt->vol[j] * inv_rho;
-            vm->j[out] = j;
-            vm->c[out] = c;
-            out++;
+            const double c = 2.0 * ebar * pc->f[e] * pt->vol[j] * inv_rho;
+            vm->j[e] = j;
+            vm->c[e] = c;
             sum -= c;
         }
-        if (nl->mid[row] == nl->start[row + 1])
-            vm->mid[row] = out;
-        vm->end[row] = out;
         s->gersh[row] = 2.0 * sum;
     }
     vm->rows = nf;

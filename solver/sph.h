@@ -40,6 +40,10 @@
  *   The Poiseuille tests check the magnitude: monaghan's steady profile is 3 % fast
  *   at 40 particles across.
  *
+ * Pair cache (sim.h, struct pair_cache): pass 1 stores the pairs within 2h of each
+ * particle and F(r_ij); pass 2, sph_velocity_divergence and sph_viscous_build read
+ * them instead of testing and evaluating every list entry again (the same bits).
+ *
  * Ghost neighbours: du_G = 0; the strain rate and the viscous term use the ghost's
  * viscous velocity uw_G (no-slip), all other terms its impermeable velocity u_G
  * (boundary.h); in pair terms that need a ghost's eta or density
@@ -55,6 +59,8 @@
  */
 #ifndef DFSPH_SPH_H
 #define DFSPH_SPH_H
+
+#include <stdint.h>
 
 struct sim;
 
@@ -97,5 +103,13 @@ void sph_viscous_apply(struct sim *s, double *dudt, double *dvdt);
  * cost of one multiply-add per pair and component. */
 void sph_viscous_build(struct sim *s);
 void sph_viscous_apply_built(struct sim *s, double *dudt, double *dvdt);
+
+/* The pair cache (sim.h, struct pair_cache) when particles move outside an
+ * evaluation (the wall clamp): sph_pairs_moved(s, i) before the move is counted,
+ * for every fluid particle i moved; sph_pairs_follow(s, v) after state_version
+ * was advanced from v. Rows holding a moved particle are recomputed before the
+ * next use; all other rows stay valid. */
+void sph_pairs_moved(struct sim *s, int i);
+void sph_pairs_follow(struct sim *s, int64_t old_version);
 
 #endif

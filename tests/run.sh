@@ -173,6 +173,34 @@ t_outputs_inert() {
     return $rc
 }
 
+t_pair_cache() {
+    # the pair cache (sim.h): after a wall clamp only the rows holding a moved particle
+    # are recomputed. A flume run with clamps gives the same bytes as one that recomputes
+    # every row at each use (DFSPH_PAIR_CACHE=rebuild), for the two integrators whose
+    # velocity divergence or viscous matrix build follows a clamp
+    local rc=0
+    for integ in leapfrog_merge rk4_rkl2; do
+        local opt; read -ra opt <<<"$(integrator_opts $integ)"
+        solve configs/flume.cfg --out "$OUT/pairs_${integ}" --dx 0.01 --until 0.3 "${opt[@]}" \
+            --set output.interval=0 || return 1
+        DFSPH_PAIR_CACHE=rebuild solve configs/flume.cfg --out "$OUT/pairs_${integ}_rebuild" --dx 0.01 --until 0.3 \
+            "${opt[@]}" --set output.interval=0 || return 1
+        local clamps rows
+        clamps=$(awk '$1 == "wall_clamps" { print $2 }' "$OUT/pairs_${integ}/timing.txt")
+        rows=$(awk '$1 == "pair_rows_refreshed" { print $2 }' "$OUT/pairs_${integ}/timing.txt")
+        if [ "${rows:-0}" -le 0 ]; then
+            echo "  $integ: no cache row was refreshed after a clamp ($clamps clamps): the test checks nothing  FAIL"
+            rc=1
+        elif h5diff -q "$OUT/pairs_${integ}/final.h5" "$OUT/pairs_${integ}_rebuild/final.h5" /particles /particles; then
+            echo "  $integ: $clamps clamps, $rows rows refreshed: final.h5 /particles identical to recomputing all rows  ok"
+        else
+            echo "  $integ: $clamps clamps, $rows rows refreshed: final.h5 /particles differ from recomputing all rows  FAIL"
+            rc=1
+        fi
+    done
+    return $rc
+}
+
 t_blowup() {
     # an unstable time step (cfl 4 with RK4) is caught: exit 3, a diagnosis, no hang
     local rc
@@ -266,7 +294,7 @@ t_post_study() { tests/post_study.sh "$BIN" "$OUT/post" study "$TESTBIN"; }
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
 ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog viscous_startup poiseuille_bingham
-     poiseuille_hb dambreak_water surface_shift threads outputs_inert restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
+     poiseuille_hb dambreak_water surface_shift threads outputs_inert pair_cache restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
      post_uncertainty gci)
 

@@ -50,6 +50,13 @@ struct kernel;
 /* Set p, u, v, rho, vol of every ghost from the current fluid state. */
 void boundary_update(struct sim *s);
 
+/* The same after the wall clamp moved the particles of s->moved and nothing else
+ * changed since the last boundary_update (fluid volumes and pressures unchanged):
+ * only the ghosts whose candidates include a moved particle are recomputed, the
+ * velocities of all (the same bits as boundary_update). -1, nothing done, where the
+ * evaluation time, and so the gravity, has changed since. */
+int boundary_update_moved(struct sim *s);
+
 /* det M, and sum W V, at a point of a full lattice of spacing dx (the references of
  * mls_min_det and of the Shepard normalisation). */
 double boundary_mls_det_ref(const struct kernel *k, double dx);

@@ -294,8 +294,12 @@ static void prepare_frozen(struct sim *s)
         return;
     double t0 = wall_time();
     sim_update_lists(s, 0.0);
-    sph_fluid_eos(s);
-    boundary_update(s);
+    /* after a wall clamp alone (no list rebuild: the version would have moved on),
+     * densities and so volumes and pressures are those of the last update */
+    if (!(s->mls_version == s->moved.from && s->state_version == s->moved.to && boundary_update_moved(s) == 0)) {
+        sph_fluid_eos(s);
+        boundary_update(s);
+    }
     s->mls_version = s->state_version;
     s->timer[TIMER_BOUNDARY] += wall_time() - t0;
 }

@@ -163,10 +163,12 @@ static void write_timing(const char *dir, const struct sim *s, double wall)
     int len = snprintf(buf, sizeof buf,
                        "fluid %d\nghosts %d\nsteps %lld\nevaluations %lld\nviscous_applications %lld\n"
                        "list_builds %lld\nthreads %d\nsim_time %.9g\nwall %.6f\nwall_clamps %lld\n"
-                       "pair_fills %lld\npair_rows_refreshed %lld\n",
+                       "pair_fills %lld\npair_rows_refreshed %lld\nghost_partial_updates %lld\n"
+                       "ghost_rows_refreshed %lld\n",
                        s->pt.n_fluid, s->pt.n_ghost, (long long)s->step, (long long)s->n_evals,
                        (long long)s->n_visc_evals, (long long)s->n_list_builds, omp_get_max_threads(), s->t, wall,
-                       (long long)s->n_wall_clamps, (long long)s->n_pair_fills, (long long)s->n_pair_rows);
+                       (long long)s->n_wall_clamps, (long long)s->n_pair_fills, (long long)s->n_pair_rows,
+                       (long long)s->n_ghost_partial, (long long)s->n_ghost_rows);
     for (int i = 0; i < TIMER_COUNT && len > 0 && len < (int)sizeof buf; i++)
         len += snprintf(buf + len, sizeof buf - (size_t)len, "time_%s %.6f\n", names[i], s->timer[i]);
     if (len <= 0 || len >= (int)sizeof buf || io_write_bytes_atomic(path, buf, (size_t)len) != 0)

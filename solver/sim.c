@@ -9,7 +9,6 @@
 #include "integrator.h"
 #include "scene.h"
 #include "sim.h"
-#include "sph.h"
 #include "timestep.h"
 
 double wall_time(void)
@@ -79,8 +78,9 @@ void sim_prepare(struct sim *s)
     s->lists_valid = 0;
     s->state_version = 1;
     s->mls_version = 0;
-    const char *pc_mode = getenv("DFSPH_PAIR_CACHE");
-    s->pc.rebuild = pc_mode && strcmp(pc_mode, "rebuild") == 0;
+    const char *partial = getenv("DFSPH_PARTIAL");
+    s->moved.partial = !(partial && strcmp(partial, "off") == 0);
+    s->moved.from = -1;
     integrator_init(s);
 }
 
@@ -108,7 +108,8 @@ void sim_free(struct sim *s)
     free(s->pc.end);
     free(s->pc.j);
     free(s->pc.f);
-    free(s->pc.stale);
+    free(s->moved.idx);
+    free(s->moved.flag);
     double **f[6] = {&s->k.dx, &s->k.dy, &s->k.du, &s->k.dv, &s->k.drho, &s->k.ddiv};
     for (int c = 0; c < 6; c++)
         free(*f[c]);
@@ -268,7 +269,10 @@ static void wall_clamp(struct sim *s)
 {
     const struct params *p = &s->par;
     struct particles *pt = &s->pt;
-    int moved = 0;
+    struct moved_set *ms = &s->moved;
+    int moved = 0, listed = 1;
+    ms->n = 0;
+    ms->from = -1;
     for (int pass = 0; pass < 2; pass++)
         for (int b = 0; b < p->n_solids; b++) {
             const struct box *w = &p->solids[b];
@@ -291,13 +295,26 @@ static void wall_clamp(struct sim *s)
                 default: pt->y[i] = w->y1 + d[3]; if (pt->v[i] < 0.0) pt->v[i] = 0.0; break;
                 }
                 moved++;
-                sph_pairs_moved(s, i);
+                if (ms->n == ms->cap) {
+                    if (ms->cap >= pt->n_fluid) {
+                        listed = 0; /* too many to list: nothing partial */
+                        continue;
+                    }
+                    ms->cap = ms->cap ? 2 * ms->cap : 64;
+                    ms->idx = realloc(ms->idx, (size_t)ms->cap * sizeof(int));
+                    if (!ms->idx) {
+                        fprintf(stderr, "dfsph: out of memory\n");
+                        exit(1);
+                    }
+                }
+                ms->idx[ms->n++] = i;
             }
         }
     if (moved) {
         s->n_wall_clamps += moved;
+        ms->from = listed && ms->partial ? s->state_version : -1;
         s->state_version++;
-        sph_pairs_follow(s, s->state_version - 1);
+        ms->to = s->state_version;
     }
 }
 

@@ -45,19 +45,31 @@ struct visc_matrix {
  * fluid [mid[i], end[i]). Why: those loops recomputed the distance, the square root
  * and the kernel of every list entry, 31 % of which (skin 0.4 h) lie beyond 2h; the
  * values are the same bits, so results are unchanged. Valid while version equals
- * state_version; rows whose particle or neighbour the wall clamp moved are listed
- * as stale and recomputed before the next use (sph_pairs_moved). */
+ * state_version; after a wall clamp only the rows holding a moved particle are
+ * recomputed (struct moved_set). */
 struct pair_cache {
     int *mid, *end;
     int cap_rows;
     int *j;
     double *f;
     size_t cap;
-    int *stale; /* rows to recompute, n_stale of them (duplicates allowed) */
-    int n_stale;
     int64_t version; /* state_version it holds (0: none) */
-    int rebuild;     /* recompute every row at each use (environment DFSPH_PAIR_CACHE=rebuild,
-                        for tests: the stale-row bookkeeping must give the same bits) */
+};
+
+/* What the last wall clamp moved: state_version went from `from` to `to` by moving
+ * exactly the fluid particles idx[0..n) (duplicates allowed) and nothing else. What
+ * was computed at version `from` and depends on positions (the pair cache, the ghost
+ * MLS rows) is then brought to `to` by recomputing only what involves them.
+ * Why: nearly every step of a flume run clamps a few film particles on the back
+ * wall by ~1e-10 m (sim_step), which otherwise invalidates everything. */
+struct moved_set {
+    int *idx;
+    int n, cap;
+    int64_t from, to; /* from = -1: none usable */
+    unsigned char *flag; /* per fluid particle, scratch of the ghost update: 0 outside it */
+    int cap_flag;
+    int partial;      /* 0: recompute everything instead (environment DFSPH_PARTIAL=off, for
+                         tests: the partial updates must give the same bits) */
 };
 
 /* What the last rate evaluation measured, for the time step. */
@@ -102,6 +114,7 @@ struct sim {
     /* incremented whenever particle positions, volumes or order change; the ghost
      * values computed at version mls_version stay valid while it is unchanged */
     int64_t state_version, mls_version;
+    double mls_t_eval;     /* t_eval of the last boundary_update (its gravity) */
     double rc;             /* list cut-off 2h + skin, m */
     double mls_det_ref;    /* determinant of the MLS moment matrix on a full lattice */
     double mls_sum_ref;    /* sum W V on a full lattice */
@@ -117,6 +130,7 @@ struct sim {
     double *lmat;          /* per fluid particle: L = B^-1 as (l00, l01, l11) */
     struct visc_matrix vm; /* viscous operator of the current viscous sub-step */
     struct pair_cache pc;  /* pairs within 2h at the positions of the last gradients pass */
+    struct moved_set moved; /* particles the last wall clamp moved */
     double *gersh;         /* per-fluid-particle Gershgorin row sum of the viscous operator, 1/s */
     void *integ;           /* integrator work (integrator.c) */
 
@@ -131,6 +145,8 @@ struct sim {
     int64_t n_wall_clamps; /* fluid particles put back out of a solid (numerics.wall_clamp) */
     int64_t n_pair_fills;  /* pair-cache fills outside a gradients pass (all rows) */
     int64_t n_pair_rows;   /* pair-cache rows recomputed after a wall clamp */
+    int64_t n_ghost_rows;  /* ghost MLS rows recomputed after a wall clamp */
+    int64_t n_ghost_partial; /* ghost updates done as such partial updates */
     double timer[TIMER_COUNT];
     double dt;             /* last time step, s */
     int dt_limit;          /* which limit set it (timestep.h) */

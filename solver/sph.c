@@ -92,7 +92,6 @@ static void pairs_reserve(struct sim *s)
         pc->cap_rows = nf + 1;
         pc->mid = xrealloc(pc->mid, (size_t)pc->cap_rows * sizeof(int));
         pc->end = xrealloc(pc->end, (size_t)pc->cap_rows * sizeof(int));
-        pc->stale = xrealloc(pc->stale, (size_t)pc->cap_rows * sizeof(int));
     }
     const size_t need = (size_t)s->nl_fluid.start[nf];
     if (need > pc->cap) {
@@ -133,43 +132,29 @@ static void pairs_fill_row(struct sim *s, int row)
 static void pairs_ensure(struct sim *s)
 {
     struct pair_cache *pc = &s->pc;
-    if (pc->version != s->state_version || pc->rebuild) {
+    const struct moved_set *ms = &s->moved;
+    if (pc->version == s->state_version)
+        return;
+    if (pc->version == ms->from && s->state_version == ms->to) {
+        /* only the clamp moved particles: the rows holding one are its own and its
+         * fluid neighbours' (the lists are symmetric) */
+        const struct nlist *nl = &s->nl_fluid;
+        const int g0 = s->pt.n_ghost;
+        for (int k = 0; k < ms->n; k++) {
+            const int row = ms->idx[k] - g0;
+            pairs_fill_row(s, row);
+            for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
+                pairs_fill_row(s, nl->j[e] - g0);
+            s->n_pair_rows += 1 + nl->start[row + 1] - nl->mid[row];
+        }
+    } else {
         pairs_reserve(s);
 #pragma omp parallel for schedule(dynamic, 64)
         for (int row = 0; row < s->pt.n_fluid; row++)
             pairs_fill_row(s, row);
-        pc->version = s->state_version;
         s->n_pair_fills++;
-    } else {
-        for (int k = 0; k < pc->n_stale; k++) /* a few particles moved by the wall clamp */
-            pairs_fill_row(s, pc->stale[k]);
-        s->n_pair_rows += pc->n_stale;
     }
-    pc->n_stale = 0;
-}
-
-void sph_pairs_moved(struct sim *s, int i)
-{
-    struct pair_cache *pc = &s->pc;
-    if (pc->version != s->state_version)
-        return;
-    const struct nlist *nl = &s->nl_fluid;
-    const int g0 = s->pt.n_ghost, row = i - g0;
-    /* the rows holding i are those of i's fluid neighbours (the lists are symmetric) */
-    const int need = 1 + nl->start[row + 1] - nl->mid[row];
-    if (pc->n_stale + need > pc->cap_rows) {
-        pc->version = 0; /* many moved: recompute every row */
-        return;
-    }
-    pc->stale[pc->n_stale++] = row;
-    for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-        pc->stale[pc->n_stale++] = nl->j[e] - g0;
-}
-
-void sph_pairs_follow(struct sim *s, int64_t old_version)
-{
-    if (s->pc.version == old_version)
-        s->pc.version = s->state_version;
+    pc->version = s->state_version;
 }
 
 /* Sums of the gradients pass for one particle. */
@@ -306,7 +291,6 @@ void sph_gradients(struct sim *s, double u_max, int strain)
         pt->suy[i] = sy;
     }
     pc->version = s->state_version;
-    pc->n_stale = 0;
 }
 
 /* Sums of the rates pass for one particle. Terms linear in a quantity of particle i

@@ -60,8 +60,6 @@
 #ifndef DFSPH_SPH_H
 #define DFSPH_SPH_H
 
-#include <stdint.h>
-
 struct sim;
 
 /* Pressure and volume of the fluid from the density; returns the largest fluid speed. */
@@ -103,13 +101,5 @@ void sph_viscous_apply(struct sim *s, double *dudt, double *dvdt);
  * cost of one multiply-add per pair and component. */
 void sph_viscous_build(struct sim *s);
 void sph_viscous_apply_built(struct sim *s, double *dudt, double *dvdt);
-
-/* The pair cache (sim.h, struct pair_cache) when particles move outside an
- * evaluation (the wall clamp): sph_pairs_moved(s, i) before the move is counted,
- * for every fluid particle i moved; sph_pairs_follow(s, v) after state_version
- * was advanced from v. Rows holding a moved particle are recomputed before the
- * next use; all other rows stay valid. */
-void sph_pairs_moved(struct sim *s, int i);
-void sph_pairs_follow(struct sim *s, int64_t old_version);
 
 #endif

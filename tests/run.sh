@@ -173,28 +173,32 @@ t_outputs_inert() {
     return $rc
 }
 
-t_pair_cache() {
-    # the pair cache (sim.h): after a wall clamp only the rows holding a moved particle
-    # are recomputed. A flume run with clamps gives the same bytes as one that recomputes
-    # every row at each use (DFSPH_PAIR_CACHE=rebuild), for the two integrators whose
-    # velocity divergence or viscous matrix build follows a clamp
+t_clamp_partial() {
+    # after a wall clamp only what involves a moved particle is recomputed: the rows of
+    # the pair cache that hold one (sim.h) and the ghosts whose MLS candidates include
+    # one (boundary.h). A flume run with clamps gives the same bytes as one that
+    # recomputes everything after each clamp (DFSPH_PARTIAL=off), for the two
+    # integrators whose velocity divergence, viscous matrix build or ghost update
+    # follows a clamp
     local rc=0
     for integ in leapfrog_merge rk4_rkl2; do
         local opt; read -ra opt <<<"$(integrator_opts $integ)"
-        solve configs/flume.cfg --out "$OUT/pairs_${integ}" --dx 0.01 --until 0.3 "${opt[@]}" \
+        solve configs/flume.cfg --out "$OUT/partial_${integ}" --dx 0.01 --until 0.3 "${opt[@]}" \
             --set output.interval=0 || return 1
-        DFSPH_PAIR_CACHE=rebuild solve configs/flume.cfg --out "$OUT/pairs_${integ}_rebuild" --dx 0.01 --until 0.3 \
+        DFSPH_PARTIAL=off solve configs/flume.cfg --out "$OUT/partial_${integ}_off" --dx 0.01 --until 0.3 \
             "${opt[@]}" --set output.interval=0 || return 1
-        local clamps rows
-        clamps=$(awk '$1 == "wall_clamps" { print $2 }' "$OUT/pairs_${integ}/timing.txt")
-        rows=$(awk '$1 == "pair_rows_refreshed" { print $2 }' "$OUT/pairs_${integ}/timing.txt")
-        if [ "${rows:-0}" -le 0 ]; then
-            echo "  $integ: no cache row was refreshed after a clamp ($clamps clamps): the test checks nothing  FAIL"
+        local t="$OUT/partial_${integ}/timing.txt" clamps rows grows
+        clamps=$(awk '$1 == "wall_clamps" { print $2 }' "$t")
+        rows=$(awk '$1 == "pair_rows_refreshed" { print $2 }' "$t")
+        grows=$(awk '$1 == "ghost_rows_refreshed" { print $2 }' "$t")
+        local what="$clamps clamps, $rows pair rows and $grows ghost rows recomputed"
+        if [ "${rows:-0}" -le 0 ] || [ "${grows:-0}" -le 0 ]; then
+            echo "  $integ: $what: a partial update never ran, the test checks nothing  FAIL"
             rc=1
-        elif h5diff -q "$OUT/pairs_${integ}/final.h5" "$OUT/pairs_${integ}_rebuild/final.h5" /particles /particles; then
-            echo "  $integ: $clamps clamps, $rows rows refreshed: final.h5 /particles identical to recomputing all rows  ok"
+        elif h5diff -q "$OUT/partial_${integ}/final.h5" "$OUT/partial_${integ}_off/final.h5" /particles /particles; then
+            echo "  $integ: $what: final.h5 /particles identical to recomputing everything  ok"
         else
-            echo "  $integ: $clamps clamps, $rows rows refreshed: final.h5 /particles differ from recomputing all rows  FAIL"
+            echo "  $integ: $what: final.h5 /particles differ from recomputing everything  FAIL"
             rc=1
         fi
     done
@@ -294,7 +298,7 @@ t_post_study() { tests/post_study.sh "$BIN" "$OUT/post" study "$TESTBIN"; }
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
 ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog viscous_startup poiseuille_bingham
-     poiseuille_hb dambreak_water surface_shift threads outputs_inert pair_cache restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
+     poiseuille_hb dambreak_water surface_shift threads outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
      post_uncertainty gci)
 

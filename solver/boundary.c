@@ -5,6 +5,7 @@
 
 #include "boundary.h"
 #include "sim.h"
+#include "xalloc.h"
 
 double boundary_kernel_sum_ref(const struct kernel *k, double dx)
 {
@@ -158,11 +159,7 @@ int boundary_update_moved(struct sim *s)
         return -1; /* the gravity of the hydrostatic increment may differ */
     if (nf > ms->cap_flag) {
         free(ms->flag);
-        ms->flag = calloc((size_t)nf, 1);
-        if (!ms->flag) {
-            fprintf(stderr, "dfsph: out of memory\n");
-            exit(1);
-        }
+        ms->flag = xcalloc((size_t)nf, 1);
         ms->cap_flag = nf;
     }
     for (int k = 0; k < ms->n; k++)

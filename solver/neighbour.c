@@ -5,16 +5,7 @@
 #include <string.h>
 
 #include "neighbour.h"
-
-static void *xrealloc(void *p, size_t n)
-{
-    void *q = realloc(p, n ? n : 1);
-    if (!q) {
-        fprintf(stderr, "dfsph: out of memory (%zu bytes)\n", n);
-        exit(1);
-    }
-    return q;
-}
+#include "xalloc.h"
 
 void grid_init(struct grid *g, double x0, double x1, double y0, double y1, double min_cell, int periodic_x)
 {

@@ -4,16 +4,7 @@
 #include <string.h>
 
 #include "particles.h"
-
-static void *xcalloc(size_t n, size_t size)
-{
-    void *p = calloc(n ? n : 1, size);
-    if (!p) {
-        fprintf(stderr, "dfsph: out of memory (%zu x %zu bytes)\n", n, size);
-        exit(1);
-    }
-    return p;
-}
+#include "xalloc.h"
 
 /* The double fields of every particle, in one list so that copy loops cannot miss one. */
 #define PARTICLE_DOUBLE_FIELDS(X)                                                                             \

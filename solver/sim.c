@@ -10,22 +10,13 @@
 #include "scene.h"
 #include "sim.h"
 #include "timestep.h"
+#include "xalloc.h"
 
 double wall_time(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void *xmalloc(size_t n)
-{
-    void *p = malloc(n ? n : 1);
-    if (!p) {
-        fprintf(stderr, "dfsph: out of memory (%zu bytes)\n", n);
-        exit(1);
-    }
-    return p;
 }
 
 static void rates_reserve(struct rates *k, int n)
@@ -149,12 +140,8 @@ static void sort_by_cell(struct sim *s)
     struct particles *pt = &s->pt;
     const int g = pt->n_ghost, nf = pt->n_fluid, nc = s->grid.ncx * s->grid.ncy;
     int *cell = xmalloc((size_t)nf * sizeof(int));
-    int *count = calloc((size_t)nc + 1, sizeof(int));
+    int *count = xcalloc((size_t)nc + 1, sizeof(int));
     int *perm = xmalloc((size_t)nf * sizeof(int));
-    if (!count) {
-        fprintf(stderr, "dfsph: out of memory\n");
-        exit(1);
-    }
     for (int k = 0; k < nf; k++) {
         cell[k] = grid_cell(&s->grid, pt->x[g + k], pt->y[g + k]);
         count[cell[k] + 1]++;
@@ -301,11 +288,7 @@ static void wall_clamp(struct sim *s)
                         continue;
                     }
                     ms->cap = ms->cap ? 2 * ms->cap : 64;
-                    ms->idx = realloc(ms->idx, (size_t)ms->cap * sizeof(int));
-                    if (!ms->idx) {
-                        fprintf(stderr, "dfsph: out of memory\n");
-                        exit(1);
-                    }
+                    ms->idx = xrealloc(ms->idx, (size_t)ms->cap * sizeof(int));
                 }
                 ms->idx[ms->n++] = i;
             }

@@ -7,6 +7,7 @@
 #include "rheology.h"
 #include "sim.h"
 #include "sph.h"
+#include "xalloc.h"
 
 double sph_fluid_eos(struct sim *s)
 {
@@ -73,16 +74,6 @@ static inline double harmonic_mean(double a, double b)
 #define PAIR_INLINE static inline __attribute__((always_inline))
 
 /* ------------------------------------------------------------ the pair cache (sim.h) */
-
-static void *xrealloc(void *p, size_t n)
-{
-    void *q = realloc(p, n ? n : 1);
-    if (!q) {
-        fprintf(stderr, "dfsph: out of memory (%zu bytes)\n", n);
-        exit(1);
-    }
-    return q;
-}
 
 static void pairs_reserve(struct sim *s)
 {

@@ -92,31 +92,45 @@ static void pairs_reserve(struct sim *s)
     }
 }
 
+/* The entries [e0, e1) of a fluid row's list that lie inside the support (r < 2h)
+ * into the pair cache from slot `out`, with r^2 in pc.f for the caller to turn into
+ * F; returns the next free slot. Branch-free: with the skin about half the entries
+ * lie outside, in no order a branch predictor could learn, so every entry is written
+ * and only the slot counter depends on the test. The slots written past the last
+ * kept entry are below the row's list end, so they belong to this row. */
+static inline int pairs_compact(const struct sim *s, const double xi, const double yi, const int e0, const int e1,
+                                int out)
+{
+    const struct particles *pt = &s->pt;
+    const int *restrict lj = s->nl_fluid.j;
+    int *restrict cj = s->pc.j;
+    double *restrict cf = s->pc.f;
+    const double rc2 = s->ker.rc2;
+    for (int e = e0; e < e1; e++) {
+        const int j = lj[e];
+        const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
+        const double r2 = dx * dx + dy * dy;
+        cj[out] = j;
+        cf[out] = r2;
+        out += r2 < rc2;
+    }
+    return out;
+}
+
 /* Row `row` of the cache from its neighbour list at the current positions: the
- * same test and arithmetic as grad_pair, so the same bits. */
+ * same test and arithmetic as sph_gradients, so the same bits. */
 static void pairs_fill_row(struct sim *s, int row)
 {
     const struct particles *pt = &s->pt;
     const struct nlist *nl = &s->nl_fluid;
     struct pair_cache *pc = &s->pc;
     const int i = pt->n_ghost + row;
-    const double xi = pt->x[i], yi = pt->y[i];
-    int out = nl->start[row];
-    for (int e = nl->start[row]; e < nl->start[row + 1]; e++) {
-        if (e == nl->mid[row])
-            pc->mid[row] = out;
-        const int j = nl->j[e];
-        const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= s->ker.rc2)
-            continue;
-        pc->j[out] = j;
-        pc->f[out] = kernel_f(&s->ker, sqrt(r2));
-        out++;
-    }
-    if (nl->mid[row] == nl->start[row + 1])
-        pc->mid[row] = out;
-    pc->end[row] = out;
+    const int mid = pairs_compact(s, pt->x[i], pt->y[i], nl->start[row], nl->mid[row], nl->start[row]);
+    const int end = pairs_compact(s, pt->x[i], pt->y[i], nl->mid[row], nl->start[row + 1], mid);
+    for (int e = nl->start[row]; e < end; e++)
+        pc->f[e] = kernel_f(&s->ker, sqrt(pc->f[e]));
+    pc->mid[row] = mid;
+    pc->end[row] = end;
 }
 
 /* Make the cache hold the pairs of the current positions (lists must be valid). */
@@ -153,20 +167,17 @@ struct grad_acc {
     double b00, b01, b11, gsx, gsy, grx, gry, gux, guy, gvx, gvy, shx, shy;
 };
 
-/* Pass 1, pair (i, j); `ghost` is a constant in each caller's loop. */
-PAIR_INLINE void grad_pair(const struct sim *s, struct grad_acc *a, const int j, const int ghost, const int strain,
+/* Pass 1, pair (i, j) of the pair cache's slot e, which holds j and r^2
+ * (pairs_compact) and gets F; `ghost` is a constant in each caller's loop. */
+PAIR_INLINE void grad_pair(const struct sim *s, struct grad_acc *a, const int e, const int ghost, const int strain,
                            const double xi, const double yi, const double ui, const double vi, const double rhoi,
-                           const int do_shift, const double inv_wdx, const double R, const double nexp, int *out)
+                           const int do_shift, const double inv_wdx, const double R, const double nexp)
 {
     const struct particles *pt = &s->pt;
+    const int j = s->pc.j[e];
     const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= s->ker.rc2)
-        return;
-    const double r = sqrt(r2), F = kernel_f(&s->ker, r), vj = pt->vol[j];
-    s->pc.j[*out] = j; /* the pair cache for the passes that follow (sim.h) */
-    s->pc.f[*out] = F;
-    (*out)++;
+    const double r = sqrt(s->pc.f[e]), F = kernel_f(&s->ker, r), vj = pt->vol[j];
+    s->pc.f[e] = F; /* the pair cache for the passes that follow (sim.h) */
     const double gwx = dx * F * vj, gwy = dy * F * vj; /* grad_i W_ij V_j */
     a->b00 -= dx * gwx;
     a->b01 -= dx * gwy;
@@ -215,21 +226,23 @@ void sph_gradients(struct sim *s, double u_max, int strain)
         const double xi = pt->x[i], yi = pt->y[i], ui = pt->u[i], vi = pt->v[i], rhoi = pt->rho[i];
         struct grad_acc a = {0};
         const int row = i - g0;
-        int out = nl->start[row];
+        /* the pairs inside the support first, then their sums: the sums' loop has no
+         * data-dependent branch (pairs_compact) */
+        const int mid = pairs_compact(s, xi, yi, nl->start[row], nl->mid[row], nl->start[row]);
+        const int end = pairs_compact(s, xi, yi, nl->mid[row], nl->start[row + 1], mid);
+        pc->mid[row] = mid;
+        pc->end[row] = end;
         if (strain) {
-            for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                grad_pair(s, &a, nl->j[e], 1, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, &out);
-            pc->mid[row] = out;
-            for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                grad_pair(s, &a, nl->j[e], 0, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, &out);
+            for (int e = nl->start[row]; e < mid; e++)
+                grad_pair(s, &a, e, 1, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+            for (int e = mid; e < end; e++)
+                grad_pair(s, &a, e, 0, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
         } else {
-            for (int e = nl->start[row]; e < nl->mid[row]; e++)
-                grad_pair(s, &a, nl->j[e], 1, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, &out);
-            pc->mid[row] = out;
-            for (int e = nl->mid[row]; e < nl->start[row + 1]; e++)
-                grad_pair(s, &a, nl->j[e], 0, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, &out);
+            for (int e = nl->start[row]; e < mid; e++)
+                grad_pair(s, &a, e, 1, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+            for (int e = mid; e < end; e++)
+                grad_pair(s, &a, e, 0, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
         }
-        pc->end[row] = out;
         const double lam = eig_min(a.b00, a.b01, a.b11);
         double l00 = 1, l01 = 0, l11 = 1;
         const double det = a.b00 * a.b11 - a.b01 * a.b01;

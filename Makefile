@@ -26,6 +26,10 @@
 SHELL := /bin/bash
 CC ?= cc
 CFLAGS ?= -O2 -g
+# ARCH: auto (x86-64-v3, i.e. AVX2, where the build machine runs it; else portable),
+# portable (no -march), or any -march value (e.g. native). The same bits either way
+# (scripts/arch-flags.sh); auto is 14 % faster on the flume (docs/performance.md #20).
+ARCH ?= auto
 SANITIZE ?=
 WERROR ?=
 comma := ,
@@ -44,12 +48,20 @@ PKGS := hdf5 libconfig sqlite3
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 
+ifeq ($(ARCH),auto)
+  ARCH_FLAGS := $(shell ./scripts/arch-flags.sh $(CC))
+else ifeq ($(ARCH),portable)
+  ARCH_FLAGS :=
+else
+  ARCH_FLAGS := -march=$(ARCH)
+endif
+
 WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla
 # -ffp-contract=off: no fused multiply-adds chosen by the compiler, so a value does
 # not depend on whether a loop iteration ran in a vector or a scalar code path
 # (results must not depend on the thread count, which moves those boundaries).
 ALL_CFLAGS := -std=c11 -D_GNU_SOURCE -fopenmp -ffp-contract=off $(WARN) $(if $(WERROR),-Werror) \
-              $(CFLAGS) $(SAN_FLAGS) $(PKG_CFLAGS) -Isolver -MMD -MP
+              $(ARCH_FLAGS) $(CFLAGS) $(SAN_FLAGS) $(PKG_CFLAGS) -Isolver -MMD -MP
 ALL_LDFLAGS := -fopenmp $(SAN_FLAGS) $(LDFLAGS)
 LDLIBS := $(PKG_LIBS) -lm
 
@@ -96,14 +108,21 @@ $(BUILD)/version.c: FORCE
 	@echo 'const char *const dfsph_version_string = "$(VERSION)";' > $@.new
 	@cmp -s $@.new $@ && rm -f $@.new || mv $@.new $@
 
+# The flags that shape the code (ARCH, CFLAGS; not -Werror) go into a file rewritten
+# only when they change, and every object depends on it: other flags rebuild them all.
+$(BUILD)/cflags: FORCE
+	@mkdir -p $(@D)
+	@echo '$(CC) $(filter-out -Werror,$(ALL_CFLAGS))' > $@.new
+	@cmp -s $@.new $@ && rm -f $@.new || mv $@.new $@
+
 # V=1 shows the commands
 Q := $(if $(V),,@)
 
-$(BUILD)/version.o: $(BUILD)/version.c
+$(BUILD)/version.o: $(BUILD)/version.c $(BUILD)/cflags
 	@echo "  CC      $<"
 	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@
 
-$(BUILD)/%.o: %.c
+$(BUILD)/%.o: %.c $(BUILD)/cflags
 	@mkdir -p $(@D)
 	@echo "  CC      $<"
 	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@

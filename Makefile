@@ -5,6 +5,7 @@
 #   make test            run the test suite (tests/run.sh)
 #   make test SANITIZE=address,undefined   the same with sanitizers (own build dir)
 #   make bench           benchmark table (bench/run.sh)
+#   make check-arch      the default (AVX2) build gives the same bits as a portable one
 #   make test-valgrind   the fast tests under valgrind memcheck (tests/valgrind.sh)
 #   make catalogue       docs/bad-inputs.md from the tests that try bad inputs
 #   make validate-poiseuille   convergence of the three Poiseuille flows (reports/validation/)
@@ -94,7 +95,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench clean docs catalogue validate-poiseuille validate-dambreak validate-flume split-accuracy chart stability-map sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-dambreak validate-flume split-accuracy chart stability-map sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -183,6 +184,10 @@ test-valgrind:
 
 bench: all
 	BIN=$(BIN) ./bench/run.sh
+
+# the default build (ARCH=auto) against a portable one: the same bits (scripts/check_arch.sh)
+check-arch: all
+	./scripts/check_arch.sh
 
 # The test program as a restartable batch: results/test_program.db and
 # results/test_program/<case>/. Interrupt it at any time; `make sweep` again resumes.

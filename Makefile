@@ -29,7 +29,7 @@ CC ?= cc
 CFLAGS ?= -O2 -g
 # ARCH: auto (x86-64-v3, i.e. AVX2, where the build machine runs it; else portable),
 # portable (no -march), or any -march value (e.g. native). The same bits either way
-# (scripts/arch-flags.sh); auto is 14 % faster on the flume (docs/performance.md #20).
+# (scripts/arch-flags.sh); auto is 7-14 % faster on the flume (docs/performance.md #20).
 ARCH ?= auto
 SANITIZE ?=
 WERROR ?=

@@ -4,7 +4,7 @@
 # (build/arch-portable/) beside the default build (bin/), runs the flume I25-H2 at
 # 1 cm to t = 0.5 s with each of the three integrators in both, and compares the
 # particles of final.h5 and the monitor series bit for bit (h5diff, no tolerance).
-# Exit 0 when every pair is identical, 1 otherwise. ~3 min on 2 cores.
+# Exit 0 when every pair is identical, 1 otherwise. ~1 min on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 make -s ARCH=portable BUILD=build/arch-portable BIN=build/arch-portable/bin build/arch-portable/bin/dfsph-solve

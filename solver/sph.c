@@ -94,7 +94,7 @@ static void pairs_reserve(struct sim *s)
 
 /* The entries [e0, e1) of a fluid row's list that lie inside the support (r < 2h)
  * into the pair cache from slot `out`, with r^2 in pc.f for the caller to turn into
- * F; returns the next free slot. Branch-free: with the skin about half the entries
+ * F; returns the next free slot. Branch-free: with the skin about a third of the entries
  * lie outside, in no order a branch predictor could learn, so every entry is written
  * and only the slot counter depends on the test. The slots written past the last
  * kept entry are below the row's list end, so they belong to this row. */

@@ -117,20 +117,26 @@ static inline int pairs_compact(const struct sim *s, const double xi, const doub
     return out;
 }
 
+/* The pairs of fluid row `row` (particle at xi, yi) inside the support, ghosts then
+ * fluid, into the cache's slots of that row, with r^2 in pc.f (pairs_compact). */
+static inline void pairs_select_row(struct sim *s, const int row, const double xi, const double yi)
+{
+    const struct nlist *nl = &s->nl_fluid;
+    struct pair_cache *pc = &s->pc;
+    pc->mid[row] = pairs_compact(s, xi, yi, nl->start[row], nl->mid[row], nl->start[row]);
+    pc->end[row] = pairs_compact(s, xi, yi, nl->mid[row], nl->start[row + 1], pc->mid[row]);
+}
+
 /* Row `row` of the cache from its neighbour list at the current positions: the
  * same test and arithmetic as sph_gradients, so the same bits. */
 static void pairs_fill_row(struct sim *s, int row)
 {
     const struct particles *pt = &s->pt;
-    const struct nlist *nl = &s->nl_fluid;
     struct pair_cache *pc = &s->pc;
     const int i = pt->n_ghost + row;
-    const int mid = pairs_compact(s, pt->x[i], pt->y[i], nl->start[row], nl->mid[row], nl->start[row]);
-    const int end = pairs_compact(s, pt->x[i], pt->y[i], nl->mid[row], nl->start[row + 1], mid);
-    for (int e = nl->start[row]; e < end; e++)
+    pairs_select_row(s, row, pt->x[i], pt->y[i]);
+    for (int e = s->nl_fluid.start[row]; e < pc->end[row]; e++)
         pc->f[e] = kernel_f(&s->ker, sqrt(pc->f[e]));
-    pc->mid[row] = mid;
-    pc->end[row] = end;
 }
 
 /* Make the cache hold the pairs of the current positions (lists must be valid). */
@@ -228,10 +234,8 @@ void sph_gradients(struct sim *s, double u_max, int strain)
         const int row = i - g0;
         /* the pairs inside the support first, then their sums: the sums' loop has no
          * data-dependent branch (pairs_compact) */
-        const int mid = pairs_compact(s, xi, yi, nl->start[row], nl->mid[row], nl->start[row]);
-        const int end = pairs_compact(s, xi, yi, nl->mid[row], nl->start[row + 1], mid);
-        pc->mid[row] = mid;
-        pc->end[row] = end;
+        pairs_select_row(s, row, xi, yi);
+        const int mid = pc->mid[row], end = pc->end[row];
         if (strain) {
             for (int e = nl->start[row]; e < mid; e++)
                 grad_pair(s, &a, e, 1, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);

@@ -61,7 +61,9 @@ WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla
 # -ffp-contract=off: no fused multiply-adds chosen by the compiler, so a value does
 # not depend on whether a loop iteration ran in a vector or a scalar code path
 # (results must not depend on the thread count, which moves those boundaries).
-ALL_CFLAGS := -std=c11 -D_GNU_SOURCE -fopenmp -ffp-contract=off $(WARN) $(if $(WERROR),-Werror) \
+# -fno-math-errno: sqrt is the instruction, without a call that would set errno for a
+# negative argument (none occurs), so the kernel loops vectorise; no result changes.
+ALL_CFLAGS := -std=c11 -D_GNU_SOURCE -fopenmp -ffp-contract=off -fno-math-errno $(WARN) $(if $(WERROR),-Werror) \
               $(ARCH_FLAGS) $(CFLAGS) $(SAN_FLAGS) $(PKG_CFLAGS) -Isolver -MMD -MP
 ALL_LDFLAGS := -fopenmp $(SAN_FLAGS) $(LDFLAGS)
 LDLIBS := $(PKG_LIBS) -lm

@@ -173,17 +173,48 @@ struct grad_acc {
     double b00, b01, b11, gsx, gsy, grx, gry, gux, guy, gvx, gvy, shx, shy;
 };
 
-/* Pass 1, pair (i, j) of the pair cache's slot e, which holds j and r^2
- * (pairs_compact) and gets F; `ghost` is a constant in each caller's loop. */
+/* Pass 1, the kernel of the pair cache's slots [e0, e1), which hold r^2
+ * (pairs_compact): F(r) into pc.f for this pass and the ones that follow (sim.h), and
+ * the shifting's factor 1 + R (W(r)/W(dx))^n into shf[e - e0]. A loop of its own, with
+ * no gathers, so that the square roots and the kernel run four pairs to a vector
+ * instruction (AVX2; -fno-math-errno lets the compiler use the instruction for sqrt):
+ * the same operations on the same operands, so the same bits as pair by pair. */
+PAIR_INLINE void grad_kernel(const struct sim *s, const int e0, const int e1, double *restrict shf,
+                             const int do_shift, const double inv_wdx, const double R, const double nexp)
+{
+    double *restrict cf = s->pc.f;
+    const struct kernel *ker = &s->ker;
+    if (do_shift && nexp == 4.0) {
+#pragma omp simd
+        for (int e = e0; e < e1; e++) {
+            const double r = sqrt(cf[e]);
+            const double wr = kernel_w(ker, r) * inv_wdx, w2 = wr * wr;
+            shf[e - e0] = 1.0 + R * w2 * w2;
+            cf[e] = kernel_f(ker, r);
+        }
+    } else if (do_shift) { /* scalar: a vector pow (libmvec) need not round as pow does */
+        for (int e = e0; e < e1; e++) {
+            const double r = sqrt(cf[e]);
+            shf[e - e0] = 1.0 + R * pow(kernel_w(ker, r) * inv_wdx, nexp);
+            cf[e] = kernel_f(ker, r);
+        }
+    } else {
+#pragma omp simd
+        for (int e = e0; e < e1; e++)
+            cf[e] = kernel_f(ker, sqrt(cf[e]));
+    }
+}
+
+/* Pass 1, pair (i, j) of the pair cache's slot e, which holds j and F (grad_kernel);
+ * sh is the shifting's factor of the pair; `ghost` is a constant in each caller's loop. */
 PAIR_INLINE void grad_pair(const struct sim *s, struct grad_acc *a, const int e, const int ghost, const int strain,
                            const double xi, const double yi, const double ui, const double vi, const double rhoi,
-                           const int do_shift, const double inv_wdx, const double R, const double nexp)
+                           const int do_shift, const double sh)
 {
     const struct particles *pt = &s->pt;
     const int j = s->pc.j[e];
     const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
-    const double r = sqrt(s->pc.f[e]), F = kernel_f(&s->ker, r), vj = pt->vol[j];
-    s->pc.f[e] = F; /* the pair cache for the passes that follow (sim.h) */
+    const double F = s->pc.f[e], vj = pt->vol[j];
     const double gwx = dx * F * vj, gwy = dy * F * vj; /* grad_i W_ij V_j */
     a->b00 -= dx * gwx;
     a->b01 -= dx * gwy;
@@ -201,16 +232,27 @@ PAIR_INLINE void grad_pair(const struct sim *s, struct grad_acc *a, const int e,
         a->gvy += dv * gwy;
     }
     if (do_shift) {
-        const double wr = kernel_w(&s->ker, r) * inv_wdx;
-        double f;
-        if (nexp == 4.0) {
-            const double w2 = wr * wr;
-            f = 1.0 + R * w2 * w2;
-        } else {
-            f = 1.0 + R * pow(wr, nexp);
-        }
-        a->shx += f * gwx;
-        a->shy += f * gwy;
+        a->shx += sh * gwx;
+        a->shy += sh * gwy;
+    }
+}
+
+/* Pass 1 over the cache's slots [e0, e1) of one row, in chunks: the kernel of a chunk
+ * (grad_kernel), then its sums, ghosts (slots below mid) then fluid. */
+PAIR_INLINE void grad_row(const struct sim *s, struct grad_acc *a, const int e0, const int mid, const int e1,
+                          const int strain, const double xi, const double yi, const double ui, const double vi,
+                          const double rhoi, const int do_shift, const double inv_wdx, const double R,
+                          const double nexp)
+{
+    enum { CHUNK = 64 };
+    double shf[CHUNK];
+    for (int c0 = e0; c0 < e1; c0 += CHUNK) {
+        const int c1 = c0 + CHUNK < e1 ? c0 + CHUNK : e1, cm = mid < c0 ? c0 : mid < c1 ? mid : c1;
+        grad_kernel(s, c0, c1, shf, do_shift, inv_wdx, R, nexp);
+        for (int e = c0; e < cm; e++)
+            grad_pair(s, a, e, 1, strain, xi, yi, ui, vi, rhoi, do_shift, do_shift ? shf[e - c0] : 0.0);
+        for (int e = cm; e < c1; e++)
+            grad_pair(s, a, e, 0, strain, xi, yi, ui, vi, rhoi, do_shift, do_shift ? shf[e - c0] : 0.0);
     }
 }
 
@@ -236,17 +278,10 @@ void sph_gradients(struct sim *s, double u_max, int strain)
          * data-dependent branch (pairs_compact) */
         pairs_select_row(s, row, xi, yi);
         const int mid = pc->mid[row], end = pc->end[row];
-        if (strain) {
-            for (int e = nl->start[row]; e < mid; e++)
-                grad_pair(s, &a, e, 1, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
-            for (int e = mid; e < end; e++)
-                grad_pair(s, &a, e, 0, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
-        } else {
-            for (int e = nl->start[row]; e < mid; e++)
-                grad_pair(s, &a, e, 1, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
-            for (int e = mid; e < end; e++)
-                grad_pair(s, &a, e, 0, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
-        }
+        if (strain)
+            grad_row(s, &a, nl->start[row], mid, end, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+        else
+            grad_row(s, &a, nl->start[row], mid, end, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
         const double lam = eig_min(a.b00, a.b01, a.b11);
         double l00 = 1, l01 = 0, l11 = 1;
         const double det = a.b00 * a.b11 - a.b01 * a.b01;

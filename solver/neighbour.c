@@ -130,33 +130,31 @@ static int scan_bound(const struct grid *g, double qx, double qy)
     return k;
 }
 
-/* Scan the candidates of one query; write them to out (if not NULL); return the count. */
+/* Scan the candidates of one query into out, which has room for scan_bound()
+ * entries; return the count. Branch-free: about a third of a block's candidates lie
+ * within rc, in no order a branch predictor could learn, so every candidate is
+ * written and only the count depends on the test (the slots past it are scratch). */
 static int scan(const struct grid *g, double qx, double qy, int self, const double *x, const double *y, int jmin,
                 double rc2, int *out)
 {
     int cells[9], n = block_cells(g, qx, qy, cells), k = 0;
     for (int a = 0; a < n; a++) {
         for (int t = g->start[cells[a]]; t < g->start[cells[a] + 1]; t++) {
-            int j = g->items[t];
-            if (j < jmin || j == self)
-                continue;
-            double dx = grid_dx(g, qx - x[j]), dy = qy - y[j];
-            if (dx * dx + dy * dy < rc2) {
-                if (out)
-                    out[k] = j;
-                k++;
-            }
+            const int j = g->items[t];
+            const double dx = grid_dx(g, qx - x[j]), dy = qy - y[j];
+            out[k] = j;
+            k += (dx * dx + dy * dy < rc2) & (j >= jmin) & (j != self);
         }
     }
-    if (out) /* insertion sort: rows are short and nearly sorted (particles are kept in cell order) */
-        for (int a = 1; a < k; a++) {
-            int v = out[a], b = a - 1;
-            while (b >= 0 && out[b] > v) {
-                out[b + 1] = out[b];
-                b--;
-            }
-            out[b + 1] = v;
+    /* insertion sort: rows are short and nearly sorted (particles are kept in cell order) */
+    for (int a = 1; a < k; a++) {
+        int v = out[a], b = a - 1;
+        while (b >= 0 && out[b] > v) {
+            out[b + 1] = out[b];
+            b--;
         }
+        out[b + 1] = v;
+    }
     return k;
 }
 

@@ -14,6 +14,7 @@
 #   make validate-flume  the flume metrics at four resolutions: observed order, GCI; I25-H2 also with the
 #                        tangential surface shift (reports/validation/)
 #   make split-accuracy  the two split integrators at their time steps against RK4, I25-H2 at 5 mm (reports/validation/)
+#   make acc-ensemble    the merged leapfrog (RKL2, RKL1) against RK4 with round-off members, I25-H2 at 5 mm (~35 min)
 #   make chart           speed against accuracy, flume and Bingham dam break (reports/validation/)
 #   make sweep [PRESET=quick|paper]   the test program (configs/test_program.cfg):
 #                        build, init, run; run it again after any interruption to resume
@@ -97,7 +98,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-dambreak validate-flume split-accuracy chart stability-map sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-dambreak validate-flume split-accuracy acc-ensemble chart stability-map sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -231,6 +232,9 @@ validate-flume: all
 # issue 6: the split integrator's time-step sequence against RK4 (configs/acc_split.cfg)
 split-accuracy: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/split_accuracy.sh
+
+acc-ensemble: all
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/acc_ensemble.sh
 
 # the chart needs the runs of validate-dambreak and validate-flume (it runs them
 # first when they are missing: resumable) and its own variants (configs/chart_flume.cfg)

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# scripts/acc_ensemble.sh -- `make acc-ensemble` (issue 6): the fast path's accuracy
+# against RK4 with the trajectory scatter measured on both sides. Runs
+# configs/acc_ensemble.cfg (I25-H2 at dx = 5 mm to t = 1 s; every scheme several times
+# with a round-off perturbation, numerics.sort_every; resumable), post-processes it,
+# and prints per scheme (the case label up to its first '_': rk4, merge, rkl1) the
+# members' mean of Hj, Qp and RE, their sample standard deviation, and the mean's
+# difference from the RK4 members' mean with its standard error
+# sqrt(sd_a^2/n_a + sd_rk4^2/n_rk4). EB needs a free-flow run and is left out.
+# Writes the section "ensemble" of reports/validation/report.md.
+set -eu
+cd "$(dirname "$0")/.."
+. scripts/validation_lib.sh
+S=acc_ensemble
+run_study $S
+"$BIN/dfsph-post" "$RESULTS/$S.db" --no-figures --quiet --reports "$REPORT/$S" --tables "$RESULTS/$S" \
+    --uncertainty none
+T=$(mktemp -d /tmp/dfsph-ensemble.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+sqlite3 -separator ' ' "$RESULTS/$S.db" "SELECT m.case_id, m.hj_m, m.qp_m2_s, m.re_pct FROM metrics m
+    JOIN post_cases pc ON pc.case_id = m.case_id WHERE pc.status = 'done' AND m.hj_m IS NOT NULL
+    AND m.qp_m2_s IS NOT NULL AND m.re_pct IS NOT NULL ORDER BY pc.rowid" >"$T/cases"
+grep -q '^rk4_' "$T/cases" || { echo "acc_ensemble: no finished rk4 member in $RESULTS/$S.db"; exit 1; }
+awk '
+{ g = $1; sub(/_.*/, "", g); if (!(g in n)) order[++ng] = g
+  n[g]++; for (k = 1; k <= 3; k++) { s[g, k] += $(k + 1); q[g, k] += $(k + 1) * $(k + 1) } }
+function mean(g, k) { return s[g, k] / n[g] }
+function sd(g, k,   v) { if (n[g] < 2) return 0; v = (q[g, k] - s[g, k] * s[g, k] / n[g]) / (n[g] - 1); return v > 0 ? sqrt(v) : 0 }
+END {
+    split("Hj Qp RE", name, " ")
+    printf "| scheme | members | Hj (m) | Qp (m²/s) | RE (%%) | Hj vs RK4 | Qp vs RK4 | RE vs RK4 (points) |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|\n"
+    for (i = 1; i <= ng; i++) {
+        g = order[i]
+        printf "| %s | %d |", g, n[g]
+        for (k = 1; k <= 3; k++) printf " %.5g ± %.2g |", mean(g, k), sd(g, k)
+        if (g == "rk4") { printf " reference | | |\n"; continue }
+        for (k = 1; k <= 3; k++) {
+            d = mean(g, k) - mean("rk4", k)
+            se = sqrt(sd(g, k) ^ 2 / n[g] + sd("rk4", k) ^ 2 / n["rk4"])
+            if (k < 3) printf " %+.2f ± %.2f %% |", 100 * d / mean("rk4", k), 100 * se / mean("rk4", k)
+            else printf " %+.3f ± %.3f |", d, se
+        }
+        printf "\n"
+    }
+}' "$T/cases" >"$T/table"
+cat "$T/table"
+{
+    echo "<!-- ensemble:begin (scripts/acc_ensemble.sh; do not edit) -->"
+    echo "## The fast path against RK4, with round-off members (\`make acc-ensemble\`)"
+    echo
+    echo "I25-H2 at dx = 5 mm to t = 1 s (configs/acc_ensemble.cfg); each scheme run with"
+    echo "numerics.sort_every = 45-55 (round-off perturbations). Values: members' mean ±"
+    echo "sample standard deviation; differences: mean against the RK4 members' mean ± its"
+    echo "standard error. EB is not measured (it needs a free-flow run)."
+    echo
+    cat "$T/table"
+    echo
+    echo "Members:"
+    echo
+    awk '{ printf "- %s: Hj %.5f m, Qp %.6f m²/s, RE %.3f %%\n", $1, $2, $3, $4 }' "$T/cases"
+    echo "<!-- ensemble:end -->"
+} >"$T/section"
+report_section ensemble "$T/section" "$REPORT/report.md"
+echo "acc_ensemble: table in $REPORT/report.md (section ensemble)"

@@ -127,16 +127,27 @@ static inline void pairs_select_row(struct sim *s, const int row, const double x
     pc->end[row] = pairs_compact(s, xi, yi, nl->mid[row], nl->start[row + 1], pc->mid[row]);
 }
 
+/* The cache's slots [e0, e1), which hold r^2 (pairs_compact), to F(r). A loop with
+ * no gathers: the square roots and the kernel run four pairs to an AVX2 instruction
+ * (-fno-math-errno lets sqrt be the instruction alone), the same operations on the
+ * same operands as pair by pair, so the same bits. */
+static inline void pairs_kernel(const struct sim *s, const int e0, const int e1)
+{
+    double *restrict cf = s->pc.f;
+    const struct kernel *ker = &s->ker;
+#pragma omp simd
+    for (int e = e0; e < e1; e++)
+        cf[e] = kernel_f(ker, sqrt(cf[e]));
+}
+
 /* Row `row` of the cache from its neighbour list at the current positions: the
  * same test and arithmetic as sph_gradients, so the same bits. */
 static void pairs_fill_row(struct sim *s, int row)
 {
     const struct particles *pt = &s->pt;
-    struct pair_cache *pc = &s->pc;
     const int i = pt->n_ghost + row;
     pairs_select_row(s, row, pt->x[i], pt->y[i]);
-    for (int e = s->nl_fluid.start[row]; e < pc->end[row]; e++)
-        pc->f[e] = kernel_f(&s->ker, sqrt(pc->f[e]));
+    pairs_kernel(s, s->nl_fluid.start[row], s->pc.end[row]);
 }
 
 /* Make the cache hold the pairs of the current positions (lists must be valid). */
@@ -175,10 +186,8 @@ struct grad_acc {
 
 /* Pass 1, the kernel of the pair cache's slots [e0, e1), which hold r^2
  * (pairs_compact): F(r) into pc.f for this pass and the ones that follow (sim.h), and
- * the shifting's factor 1 + R (W(r)/W(dx))^n into shf[e - e0]. A loop of its own, with
- * no gathers, so that the square roots and the kernel run four pairs to a vector
- * instruction (AVX2; -fno-math-errno lets the compiler use the instruction for sqrt):
- * the same operations on the same operands, so the same bits as pair by pair. */
+ * the shifting's factor 1 + R (W(r)/W(dx))^n into shf[e - e0]; vector loops as
+ * pairs_kernel's. */
 PAIR_INLINE void grad_kernel(const struct sim *s, const int e0, const int e1, double *restrict shf,
                              const int do_shift, const double inv_wdx, const double R, const double nexp)
 {
@@ -199,9 +208,7 @@ PAIR_INLINE void grad_kernel(const struct sim *s, const int e0, const int e1, do
             cf[e] = kernel_f(ker, r);
         }
     } else {
-#pragma omp simd
-        for (int e = e0; e < e1; e++)
-            cf[e] = kernel_f(ker, sqrt(cf[e]));
+        pairs_kernel(s, e0, e1);
     }
 }
 

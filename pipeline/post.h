@@ -95,13 +95,18 @@ struct post_case {
     double section_depth_x0, section_depth_x1, section_q_x0, section_q_x1;
     char depth_section[48], discharge_section[48];
     char settings[640]; /* the model and numerics settings, one line (for the report) */
+    /* what a reference run (free flow, closed dam) should share with a dam run besides
+     * the slope and dx: the material and every numerics setting except the round-off
+     * perturbation numerics.sort_every, kept apart (post_compute.c, find_refs) */
+    char numerics[1024];
+    int sort_every;
     /* results */
     int has_results;
     char *load_error; /* why a 'done' case has no usable results (--keep-going) */
     char *code_version;
     struct series s;
     struct case_metrics m;
-    int free_ref;   /* index of the free flow of the same slope, -1 */
+    int free_ref;   /* index of the free flow of the same slope, -1 (post_compute.c, find_refs) */
     int closed_ref; /* index of the closed dam of the same slope, -1 */
 };
 

@@ -96,6 +96,35 @@ static int ref_usable(const struct post_study *st, int ref, const char *what, do
     return 1;
 }
 
+/* The free flow and the closed dam a dam run is compared with: of the same slope, and
+ * the closest in settings. A study over resolutions (configs/conv_flume.cfg) holds a
+ * free and a closed run at every dx; a study over schemes (configs/acc_ensemble.cfg)
+ * one per integrator, and per round-off member (numerics.sort_every). So the passes:
+ * the same dx, material and numerics, and the same sort_every (0); the same but
+ * sort_every (1); the same dx (2); the same slope only (3: what every study got before
+ * passes 0-1). EB and Cj note a reference whose material or numerics differ. */
+static void find_refs(struct post_study *st, int i)
+{
+    struct post_case *c = &st->c[i];
+    c->free_ref = c->closed_ref = -1;
+    for (int pass = 0; pass < 4; pass++)
+        for (int j = 0; j < st->n; j++) {
+            const struct post_case *r = &st->c[j];
+            if (fabs(r->theta_deg - c->theta_deg) > 1e-9)
+                continue;
+            if (pass <= 2 && !(fabs(r->dx - c->dx) <= 1e-9 * fabs(c->dx)))
+                continue;
+            if (pass <= 1 && strcmp(r->numerics, c->numerics) != 0)
+                continue;
+            if (pass == 0 && r->sort_every != c->sort_every)
+                continue;
+            if (r->kind == KIND_FREE && c->free_ref < 0)
+                c->free_ref = j;
+            if (r->kind == KIND_CLOSED && c->closed_ref < 0)
+                c->closed_ref = j;
+        }
+}
+
 static void compute_case(struct post_study *st, int i)
 {
     struct post_case *c = &st->c[i];
@@ -195,6 +224,8 @@ static void compute_case(struct post_study *st, int i)
             f = &st->c[c->free_ref];
         else
             post_note_add(st, id, "eb", "%s", why);
+        if (f && f != c && strcmp(f->numerics, c->numerics) != 0)
+            post_note_add(st, id, "eb", "compared with the free flow %s, whose material or numerics differ", f->id);
         if (f) {
             double tc;
             if (metrics_energy_breaking(f->s.t, f->s.ek, f->s.n, c->s.t, c->s.ek, c->s.n, &m->eb, &tc) != 0)
@@ -229,6 +260,8 @@ static void compute_case(struct post_study *st, int i)
             z = &st->c[c->closed_ref];
         else
             post_note_add(st, id, "cj", "%s", why);
+        if (z && z != c && strcmp(z->numerics, c->numerics) != 0)
+            post_note_add(st, id, "cj", "Hj0 from the closed dam %s, whose material or numerics differ", z->id);
         if (z) {
             double hj0 = z->m.h_max_s;
             if (hj0 > 0)
@@ -311,23 +344,7 @@ void post_compute(struct post_study *st)
         metrics_nan(&c->m);
         if (c->has_results)
             own_series(c, st->smooth);
-        c->free_ref = c->closed_ref = -1;
-        /* a study over resolutions (configs/conv_flume.cfg) holds a free and a closed
-         * run at every dx: a dam run is compared with those of its own spacing first
-         * (pass 0), with one of the same slope at another spacing only where its own
-         * is missing (pass 1: what every study got before) */
-        for (int pass = 0; pass < 2; pass++)
-            for (int j = 0; j < st->n; j++) {
-                const struct post_case *r = &st->c[j];
-                if (fabs(r->theta_deg - c->theta_deg) > 1e-9)
-                    continue;
-                if (pass == 0 && !(fabs(r->dx - c->dx) <= 1e-9 * fabs(c->dx)))
-                    continue;
-                if (r->kind == KIND_FREE && c->free_ref < 0)
-                    c->free_ref = j;
-                if (r->kind == KIND_CLOSED && c->closed_ref < 0)
-                    c->closed_ref = j;
-            }
+        find_refs(st, i);
     }
     for (int i = 0; i < st->n; i++)
         compute_case(st, i);

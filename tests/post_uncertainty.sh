@@ -310,4 +310,33 @@ expect "free reference of I25-H0 (dx 0.015: none of its own)" \
 # (no discharge by t = 0.05 s: the ratio's note names the run it was taken from)
 expect "Qp/Qpf of I25-H2 taken from I25-dx10" \
     "$(sqlite3 "$DB" "SELECT note LIKE '% in I25-dx10:%' FROM metric_notes WHERE case_id = 'I25-H2' AND metric = 'qpf_ratio'")" 1
+
+# A study over schemes (configs/acc_ensemble.cfg) has a free run per integrator and per
+# round-off member: a dam run is compared with the free run of its own numerics and
+# sort_every first, then of its own numerics, then of its dx.
+echo "  --- references of the same numerics first"
+DB=$S/results/refs_num.db R=results/refs_num
+post_db_create "$DB" refs_num
+case_add F-default 0.02 free NULL done solids.barrier.enabled=false || exit 1
+case_add F-lf 0.02 free NULL done solids.barrier.enabled=false 'numerics.integrator="leapfrog_rkl2"' || exit 1
+case_add F-lf-s51 0.02 free NULL done solids.barrier.enabled=false 'numerics.integrator="leapfrog_rkl2"' \
+    numerics.sort_every=51 || exit 1
+case_add H2-lf 0.02 open 0.04 done solids.barrier.y0=0.04 'numerics.integrator="leapfrog_rkl2"' || exit 1
+case_add H2-lf-s51 0.02 open 0.04 done solids.barrier.y0=0.04 'numerics.integrator="leapfrog_rkl2"' \
+    numerics.sort_every=51 || exit 1
+case_add H2-lf-s47 0.02 open 0.04 done solids.barrier.y0=0.04 'numerics.integrator="leapfrog_rkl2"' \
+    numerics.sort_every=47 || exit 1
+case_add H2-cfl09 0.02 open 0.04 done solids.barrier.y0=0.04 numerics.cfl=0.9 || exit 1
+"$POST" "$DB" --root "$S" --no-figures --quiet --uncertainty none >/dev/null 2>&1 ||
+    flunk "dfsph-post on the study of schemes"
+ref_of() { sqlite3 "$DB" "SELECT free_ref FROM post_cases WHERE case_id = '$1'"; }
+expect "free reference of H2-lf (its integrator)" "$(ref_of H2-lf)" F-lf
+expect "free reference of H2-lf-s51 (its integrator and sort_every)" "$(ref_of H2-lf-s51)" F-lf-s51
+expect "free reference of H2-lf-s47 (its integrator, no s47)" "$(ref_of H2-lf-s47)" F-lf
+expect "free reference of H2-cfl09 (no run of its numerics: the first of its dx)" "$(ref_of H2-cfl09)" F-default
+expect "EB of H2-cfl09 notes the reference's other numerics" \
+    "$(sqlite3 "$DB" "SELECT count(*) FROM metric_notes WHERE case_id = 'H2-cfl09' AND metric = 'eb'
+        AND note LIKE '%F-default, whose material or numerics differ%'")" 1
+expect "EB of H2-lf has no such note" \
+    "$(sqlite3 "$DB" "SELECT count(*) FROM metric_notes WHERE case_id = 'H2-lf' AND note LIKE '%differ%'")" 0
 exit $fail

@@ -10,37 +10,45 @@
 #define PARTICLE_DOUBLE_FIELDS(X)                                                                             \
     X(x) X(y) X(u) X(v) X(rho) X(m) X(p) X(vol) X(eta) X(gdot) X(grx) X(gry) X(sux) X(suy) X(lambda) X(fu) X(fv) X(frho)
 
+/* The arrays in one block, each at its own offset within a page (xalloc_arrays: the
+ * pair loops read up to 12 of them at one neighbour's index). */
+#define N_DOUBLE_FIELDS 18
+#define N_GHOST_FIELDS 7
+#define PLUS1(f) +1
+_Static_assert(0 PARTICLE_DOUBLE_FIELDS(PLUS1) == N_DOUBLE_FIELDS, "N_DOUBLE_FIELDS: the list has another length");
+_Static_assert(N_DOUBLE_FIELDS + 1 + N_GHOST_FIELDS <= 64, "xalloc_arrays staggers 64 arrays");
+#undef PLUS1
+
 void particles_alloc(struct particles *pt, int n_ghost, int cap)
 {
     memset(pt, 0, sizeof *pt);
     pt->n_ghost = n_ghost;
     pt->cap = cap;
-#define ALLOC(f) pt->f = xcalloc((size_t)cap, sizeof(double));
-    PARTICLE_DOUBLE_FIELDS(ALLOC)
-#undef ALLOC
-    pt->id = xcalloc((size_t)cap, sizeof(int64_t));
-    pt->ix = xcalloc((size_t)n_ghost, sizeof(double));
-    pt->iy = xcalloc((size_t)n_ghost, sizeof(double));
-    pt->nx = xcalloc((size_t)n_ghost, sizeof(double));
-    pt->ny = xcalloc((size_t)n_ghost, sizeof(double));
-    pt->dist = xcalloc((size_t)n_ghost, sizeof(double));
-    pt->uw = xcalloc((size_t)n_ghost, sizeof(double));
-    pt->vw = xcalloc((size_t)n_ghost, sizeof(double));
+    size_t elems[N_DOUBLE_FIELDS + 1 + N_GHOST_FIELDS];
+    void *a[N_DOUBLE_FIELDS + 1 + N_GHOST_FIELDS];
+    int k = 0;
+    for (; k < N_DOUBLE_FIELDS + 1; k++) /* the fields and id */
+        elems[k] = (size_t)cap;
+    for (; k < N_DOUBLE_FIELDS + 1 + N_GHOST_FIELDS; k++)
+        elems[k] = (size_t)n_ghost;
+    pt->block = xalloc_arrays(k, elems, a);
+    k = 0;
+#define PLACE(f) pt->f = a[k++];
+    PARTICLE_DOUBLE_FIELDS(PLACE)
+#undef PLACE
+    pt->id = a[k++];
+    pt->ix = a[k++];
+    pt->iy = a[k++];
+    pt->nx = a[k++];
+    pt->ny = a[k++];
+    pt->dist = a[k++];
+    pt->uw = a[k++];
+    pt->vw = a[k++];
 }
 
 void particles_free(struct particles *pt)
 {
-#define FREE(f) free(pt->f);
-    PARTICLE_DOUBLE_FIELDS(FREE)
-#undef FREE
-    free(pt->id);
-    free(pt->ix);
-    free(pt->iy);
-    free(pt->nx);
-    free(pt->ny);
-    free(pt->dist);
-    free(pt->uw);
-    free(pt->vw);
+    free(pt->block);
     memset(pt, 0, sizeof *pt);
 }
 

@@ -2,7 +2,9 @@
  * particles.h -- the particle arrays (struct of arrays).
  *
  * Struct of arrays, because the pair loops stream one or two fields of many
- * neighbours at a time and the compiler can vectorise the per-particle loops.
+ * neighbours at a time and the compiler can vectorise the per-particle loops. The
+ * arrays share one allocation, each at its own offset within a page, so that the
+ * fields of one neighbour do not compete for one L1 set (xalloc_arrays, xalloc.h).
  *
  * Index space: ghosts first, [0, n_ghost); fluid after, [n_ghost, n). Ghosts never
  * move and are never removed, so removing fluid particles at the outflow does not
@@ -48,6 +50,7 @@ struct particles {
     double *fu, *fv, *frho; /* leapfrog_rkl2's carried rates (integrator.h); unused otherwise */
     double *ix, *iy, *nx, *ny, *dist, *uw, *vw; /* size n_ghost */
     int64_t *id;
+    void *block; /* the one allocation all the arrays live in (xalloc_arrays: why) */
 };
 
 void particles_alloc(struct particles *pt, int n_ghost, int cap);

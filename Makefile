@@ -14,7 +14,7 @@
 #   make validate-flume  the flume metrics at four resolutions: observed order, GCI; I25-H2 also with the
 #                        tangential surface shift (reports/validation/)
 #   make split-accuracy  the two split integrators at their time steps against RK4, I25-H2 at 5 mm (reports/validation/)
-#   make acc-ensemble    the merged leapfrog (RKL2, RKL1) against RK4 with round-off members, I25-H2 at 5 mm (~35 min)
+#   make acc-ensemble    the merged leapfrog (RKL2, RKL1) and variants against RK4 with round-off members, I25-H2 at 5 mm (~95 min)
 #   make chart           speed against accuracy, flume and Bingham dam break (reports/validation/)
 #   make sweep [PRESET=quick|paper]   the test program (configs/test_program.cfg):
 #                        build, init, run; run it again after any interruption to resume

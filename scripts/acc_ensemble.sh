@@ -4,9 +4,11 @@
 # configs/acc_ensemble.cfg (I25-H2 at dx = 5 mm to t = 1 s; every scheme several times
 # with a round-off perturbation, numerics.sort_every; resumable), post-processes it,
 # and prints per scheme (the case label up to its first '_': rk4, merge, rkl1) the
-# members' mean of Hj, Qp and RE, their sample standard deviation, and the mean's
+# members' mean of Hj, Qp, RE and EB, their sample standard deviation, and the mean's
 # difference from the RK4 members' mean with its standard error
-# sqrt(sd_a^2/n_a + sd_rk4^2/n_rk4). EB needs a free-flow run and is left out.
+# sqrt(sd_a^2/n_a + sd_rk4^2/n_rk4). EB of a member counts only where dfsph-post
+# compared it with a free flow of its own scheme (label <scheme>free_*: the same
+# numerics, and the same sort_every where there is one; post_compute.c find_refs).
 # Writes the section "ensemble" of reports/validation/report.md.
 set -eu
 cd "$(dirname "$0")/.."
@@ -17,28 +19,34 @@ run_study $S
     --uncertainty none
 T=$(mktemp -d /tmp/dfsph-ensemble.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-sqlite3 -separator ' ' "$RESULTS/$S.db" "SELECT m.case_id, m.hj_m, m.qp_m2_s, m.re_pct FROM metrics m
-    JOIN post_cases pc ON pc.case_id = m.case_id WHERE pc.status = 'done' AND m.hj_m IS NOT NULL
+sqlite3 -separator ' ' "$RESULTS/$S.db" "SELECT m.case_id, m.hj_m, m.qp_m2_s, m.re_pct,
+    CASE WHEN m.eb IS NOT NULL AND substr(pc.free_ref, 1, instr(pc.free_ref, '_') - 1)
+         = substr(m.case_id, 1, instr(m.case_id, '_') - 1) || 'free' THEN m.eb ELSE 'nan' END,
+    COALESCE(pc.free_ref, '-')
+    FROM metrics m JOIN post_cases pc ON pc.case_id = m.case_id WHERE pc.status = 'done' AND m.hj_m IS NOT NULL
     AND m.qp_m2_s IS NOT NULL AND m.re_pct IS NOT NULL ORDER BY pc.rowid" >"$T/cases"
 grep -q '^rk4_' "$T/cases" || { echo "acc_ensemble: no finished rk4 member in $RESULTS/$S.db"; exit 1; }
 awk '
-{ g = $1; sub(/_.*/, "", g); if (!(g in n)) order[++ng] = g
-  n[g]++; for (k = 1; k <= 3; k++) { s[g, k] += $(k + 1); q[g, k] += $(k + 1) * $(k + 1) } }
-function mean(g, k) { return s[g, k] / n[g] }
-function sd(g, k,   v) { if (n[g] < 2) return 0; v = (q[g, k] - s[g, k] * s[g, k] / n[g]) / (n[g] - 1); return v > 0 ? sqrt(v) : 0 }
+{ g = $1; sub(/_.*/, "", g); if (!(g in seen)) { seen[g] = 1; order[++ng] = g }
+  for (k = 1; k <= 4; k++) if ($(k + 1) != "nan") {
+      n[g, k]++; s[g, k] += $(k + 1); q[g, k] += $(k + 1) * $(k + 1) } }
+function mean(g, k) { return s[g, k] / n[g, k] }
+function sd(g, k,   v) { if (n[g, k] < 2) return 0; v = (q[g, k] - s[g, k] * s[g, k] / n[g, k]) / (n[g, k] - 1); return v > 0 ? sqrt(v) : 0 }
 END {
-    split("Hj Qp RE", name, " ")
-    printf "| scheme | members | Hj (m) | Qp (m²/s) | RE (%%) | Hj vs RK4 | Qp vs RK4 | RE vs RK4 (points) |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|\n"
+    printf "| scheme | members | Hj (m) | Qp (m²/s) | RE (%%) | EB (members) | Hj vs RK4 | Qp vs RK4 | RE vs RK4 (points) | EB vs RK4 |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (i = 1; i <= ng; i++) {
         g = order[i]
-        printf "| %s | %d |", g, n[g]
+        printf "| %s | %d |", g, n[g, 1]
         for (k = 1; k <= 3; k++) printf " %.5g ± %.2g |", mean(g, k), sd(g, k)
-        if (g == "rk4") { printf " reference | | |\n"; continue }
-        for (k = 1; k <= 3; k++) {
+        if (n[g, 4] > 0) printf " %.4f ± %.2g (%d) |", mean(g, 4), sd(g, 4), n[g, 4]
+        else printf " - |"
+        if (g == "rk4") { printf " reference | | | |\n"; continue }
+        for (k = 1; k <= 4; k++) {
+            if (n[g, k] == 0 || n["rk4", k] == 0) { printf " - |"; continue }
             d = mean(g, k) - mean("rk4", k)
-            se = sqrt(sd(g, k) ^ 2 / n[g] + sd("rk4", k) ^ 2 / n["rk4"])
-            if (k < 3) printf " %+.2f ± %.2f %% |", 100 * d / mean("rk4", k), 100 * se / mean("rk4", k)
+            se = sqrt(sd(g, k) ^ 2 / n[g, k] + sd("rk4", k) ^ 2 / n["rk4", k])
+            if (k != 3) printf " %+.2f ± %.2f %% |", 100 * d / mean("rk4", k), 100 * se / mean("rk4", k)
             else printf " %+.3f ± %.3f |", d, se
         }
         printf "\n"
@@ -52,13 +60,17 @@ cat "$T/table"
     echo "I25-H2 at dx = 5 mm to t = 1 s (configs/acc_ensemble.cfg); each scheme run with"
     echo "numerics.sort_every = 45-55 (round-off perturbations). Values: members' mean ±"
     echo "sample standard deviation; differences: mean against the RK4 members' mean ± its"
-    echo "standard error. EB is not measured (it needs a free-flow run)."
+    echo "standard error. EB (energy breaking) of a member against the free flow of its own"
+    echo "scheme (label <scheme>free_*), where the study has one; the free runs' own"
+    echo "scatter enters through their round-off members (the same sort_every)."
     echo
     cat "$T/table"
     echo
     echo "Members:"
     echo
-    awk '{ printf "- %s: Hj %.5f m, Qp %.6f m²/s, RE %.3f %%\n", $1, $2, $3, $4 }' "$T/cases"
+    awk '{ printf "- %s: Hj %.5f m, Qp %.6f m²/s, RE %.3f %%", $1, $2, $3, $4
+           if ($5 != "nan") printf ", EB %.4f (free flow %s)", $5, $6
+           printf "\n" }' "$T/cases"
     echo "<!-- ensemble:end -->"
 } >"$T/section"
 report_section ensemble "$T/section" "$REPORT/report.md"

@@ -3,7 +3,7 @@
 # against RK4 with the trajectory scatter measured on both sides. Runs
 # configs/acc_ensemble.cfg (I25-H2 at dx = 5 mm to t = 1 s; every scheme several times
 # with a round-off perturbation, numerics.sort_every; resumable), post-processes it,
-# and prints per scheme (the case label up to its first '_': rk4, merge, rkl1) the
+# and prints per scheme (the case label up to its first '_': rk4, merge, rkl1, m05, lf, split) the
 # members' mean of Hj, Qp, RE and EB, their sample standard deviation, and the mean's
 # difference from the RK4 members' mean with its standard error
 # sqrt(sd_a^2/n_a + sd_rk4^2/n_rk4). EB of a member counts only where dfsph-post

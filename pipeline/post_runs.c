@@ -72,16 +72,18 @@ int post_case_resolve(struct post_case *c, const char *config_text, const char *
              p->rheo.model == RHEO_NEWTONIAN ? "Newtonian" : "Herschel-Bulkley", p->rheo.tau_y, p->rheo.k, p->rheo.n,
              p->rheo.gamma_dot_c, p->delta, p->shifting ? "on" : "off", p->t_end, p->monitor_interval,
              p->output_interval, p->outflow_x);
+    /* every numerics setting of params.h but sort_every, and the material */
     snprintf(c->numerics, sizeof c->numerics,
              "h/dx %.17g, integrator %d, boundary %d, visc_dt %d, cfl %.17g, c_force %.17g, c_visc %.17g, "
              "c_visc_fixed %.17g, delta %.17g, viscous_form %d, shifting %d %d %d %.17g %.17g %.17g, "
              "merge %d, sts %d, skin %.17g, stages %d, cs %.17g, rho0 %.17g, rheology %d %.17g %.17g %.17g %.17g %.17g "
-             "%d %.17g %.17g",
+             "%d %.17g %.17g, surface %.17g %.17g, mls %.17g, clamp %d",
              p->h_over_dx, (int)p->integrator, (int)p->boundary, (int)p->visc_dt, p->cfl, p->c_force, p->c_visc,
              p->c_visc_fixed, p->delta, (int)p->viscous_form, p->shifting, p->shifting_surface,
              p->surface_shift_tangential, p->shift_r, p->shift_n, p->shift_umax, p->viscous_merge, (int)p->sts,
              p->skin_over_h, p->rkl2_max_stages, p->cs, p->rho0, (int)p->rheo.model, p->rheo.tau_y, p->rheo.k,
-             p->rheo.n, p->rheo.gamma_dot_c, p->rheo.mu, (int)p->rheo.yield, p->rheo.phi_deg, p->rheo.cohesion);
+             p->rheo.n, p->rheo.gamma_dot_c, p->rheo.mu, (int)p->rheo.yield, p->rheo.phi_deg, p->rheo.cohesion,
+             p->fs_lambda_surface, p->fs_lambda_inner, p->mls_min_det, p->wall_clamp);
     c->sort_every = p->sort_every;
     free(p);
     if (!c->depth_section[0] || !c->discharge_section[0]) {

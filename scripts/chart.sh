@@ -2,15 +2,14 @@
 # scripts/chart.sh -- `make chart`: wall time on this machine against error, for the
 # flume case I25-H2 and for the Bingham dam break, with the Pareto front marked.
 #
-#   flume: the three resolutions of configs/conv_flume_zero.cfg (split integrator, cfl 1.5;
-#          the chart's studies all pin numerics.surface_shift = zero, the default when
-#          they were run)
+#   flume: the four resolutions of configs/conv_flume.cfg (split integrator, cfl 1.5)
 #          and the variants of configs/chart_flume.cfg at dx = 1 cm (RK4, cfl 1, h/dx
 #          1.5, gamma_c 1 and 0.01 1/s), and configs/chart_leapfrog.cfg (the leapfrog
-#          split integrator at cfl 1, 10 and 6.67 mm: plain, merged, merged with RKL1); error of Hj, Qp and RE relative to the finest
-#          run of conv_flume_zero (I25-H2-dx4.4); the point's error is the largest of the three. (EB needs
-#          a free-flow run with the same settings: only the resolutions have one, so EB
-#          is listed, not charted.)
+#          split integrator at cfl 1, 10 and 6.67 mm: plain, merged, merged with RKL1),
+#          all with the default scheme; error of Hj, Qp and RE relative to the finest
+#          run of conv_flume (I25-H2-dx4.4); the point's error is the largest of the
+#          three. (EB needs a free-flow run with the same settings: only the
+#          resolutions have one, so EB is listed, not charted.)
 #   dam break: the cases of configs/val_dambreak_bingham.cfg; error = the largest
 #          |X(T) - X_ref(T)| over the snapshots, relative to X_ref at the end, against
 #          the finest run with the smallest cut-off (g0.001: H/dx = 20, gamma_c = 0.001).
@@ -26,7 +25,7 @@ cd "$(dirname "$0")/.."
 . scripts/validation_lib.sh
 
 ./scripts/validate_dambreak.sh >/dev/null
-./scripts/validate_flume.sh conv_flume_zero >/dev/null
+./scripts/validate_flume.sh conv_flume >/dev/null
 run_study chart_flume 4   # 4: some variants failed (RK4 at cfl 1.5 blows up): listed, not charted
 run_study chart_leapfrog 4
 for st in chart_flume chart_leapfrog; do
@@ -40,13 +39,13 @@ Q="SELECT pc.case_id, printf('%.1f', pc.wall_s), pc.dx_m, COALESCE(m.hj_m, 'nan'
    COALESCE(m.re_pct, 'nan'), COALESCE(m.eb, 'nan') FROM post_cases pc JOIN metrics m ON m.case_id = pc.case_id
    WHERE pc.status = 'done'"
 # the reference: the finest finished I25-H2 of the convergence study
-REF=$(sqlite3 "$RESULTS/conv_flume_zero.db" "SELECT case_id FROM post_cases WHERE case_id LIKE 'I25-H2-%' AND status = 'done'
+REF=$(sqlite3 "$RESULTS/conv_flume.db" "SELECT case_id FROM post_cases WHERE case_id LIKE 'I25-H2-%' AND status = 'done'
                                         ORDER BY dx_m LIMIT 1")
-sqlite3 -separator ' ' "$RESULTS/conv_flume_zero.db" "$Q AND pc.case_id LIKE 'I25-H2-%'" |
+sqlite3 -separator ' ' "$RESULTS/conv_flume.db" "$Q AND pc.case_id LIKE 'I25-H2-%'" |
     awk '{ $1 = "split_cfl1.5_" $1; print }' >"$T/flume"
 sqlite3 -separator ' ' "$RESULTS/chart_flume.db" "$Q" | awk '{ $1 = "dx10_" $1; print }' >>"$T/flume"
 sqlite3 -separator ' ' "$RESULTS/chart_leapfrog.db" "$Q" | awk '{ $1 = "leapfrog_cfl1_" $1; print }' >>"$T/flume"
-grep -q "_$REF " "$T/flume" || { echo "chart: no finished $REF in $RESULTS/conv_flume_zero.db"; exit 1; }
+grep -q "_$REF " "$T/flume" || { echo "chart: no finished $REF in $RESULTS/conv_flume.db"; exit 1; }
 awk -v ref="split_cfl1.5_$REF" '
     NR == FNR { if ($1 == ref) { h = $4; q = $5; r = $6; e = $7 } next }
     { eh = ($4 - h) / h; eq = ($5 - q) / q; er = ($6 - r) / r

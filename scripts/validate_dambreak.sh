@@ -3,8 +3,9 @@
 # model.md §5 as dfsph-sweep studies (resumable: interrupt it, run it again):
 #
 #   configs/val_dambreak_bingham.cfg  the Bingham block: the cut-off study (gamma_dot_c
-#       = 0.001 ... 10 1/s at H/dx = 20), the resolution study (H/dx = 10, 15, 20) and
-#       RK4 beside the split integrator; X = (x_front - L)/H against T = t sqrt(g/H),
+#       = 0.001 ... 10 1/s at H/dx = 20), the resolution study (H/dx = 10, 15, 20),
+#       RK4 beside the split integrator, and for the chart h/dx = 1.5 and the leapfrog
+#       at H/dx = 20; X = (x_front - L)/H against T = t sqrt(g/H),
 #       and the arrested front against shallow yield-stress (lubrication) theory;
 #   configs/val_dambreak_water.cfg    the Martin & Moyce (1952) water column at a/20,
 #       a/40, a/60: front and residual column against tests/data/martin_moyce_1952_*.

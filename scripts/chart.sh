@@ -26,7 +26,7 @@ cd "$(dirname "$0")/.."
 
 ./scripts/validate_dambreak.sh >/dev/null
 ./scripts/validate_flume.sh conv_flume >/dev/null
-run_study chart_flume 4   # 4: some variants failed (RK4 at cfl 1.5 blows up): listed, not charted
+run_study chart_flume 4   # 4: a variant that fails (a blow-up) is listed, not charted
 run_study chart_leapfrog 4
 for st in chart_flume chart_leapfrog; do
     "$BIN/dfsph-post" "$RESULTS/$st.db" --no-figures --quiet --reports "$REPORT/$st" --tables "$RESULTS/$st" \

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "config.h"
 #include "io.h"
 #include "run.h"
@@ -13,7 +14,7 @@ static const char usage[] =
     "Run the 2D delta-plus-SPH solver on SCENE (a libconfig file, or the name of one in\n"
     "configs/) and write the run into DIR.\n"
     "\n"
-    "options:\n"
+    "options (a value follows its option, --dx 0.02, or is joined to it, --dx=0.02):\n"
     "  --out DIR             run directory (created; an existing non-empty one is refused\n"
     "                        unless --resume or --force)\n"
     "  --set KEY=VALUE       override a key of the scene (repeatable; list elements by name:\n"
@@ -51,8 +52,53 @@ static int parse_double(const char *s, double *v)
     return end != s && *end == '\0';
 }
 
+/* codes of the long options without a short form (above any character) */
+enum {
+    OPT_HELP_KEYS = 256,
+    OPT_VERSION,
+    OPT_OUT,
+    OPT_SET,
+    OPT_DX,
+    OPT_UNTIL,
+    OPT_THREADS,
+    OPT_CHECKPOINT_EVERY,
+    OPT_MAX_WALL,
+    OPT_STEPS,
+    OPT_RESUME,
+    OPT_FORCE,
+    OPT_PRINT_CONFIG,
+    OPT_QUIET,
+    OPT_PROGRESS,
+    OPT_LOG,
+};
+
+static const struct option longopts[] = {
+    {"help", no_argument, NULL, 'h'},
+    {"help-keys", no_argument, NULL, OPT_HELP_KEYS},
+    {"version", no_argument, NULL, OPT_VERSION},
+    {"out", required_argument, NULL, OPT_OUT},
+    {"set", required_argument, NULL, OPT_SET},
+    {"dx", required_argument, NULL, OPT_DX},
+    {"until", required_argument, NULL, OPT_UNTIL},
+    {"threads", required_argument, NULL, OPT_THREADS},
+    {"checkpoint-every", required_argument, NULL, OPT_CHECKPOINT_EVERY},
+    {"max-wall", required_argument, NULL, OPT_MAX_WALL},
+    {"steps", required_argument, NULL, OPT_STEPS},
+    {"resume", no_argument, NULL, OPT_RESUME},
+    {"force", no_argument, NULL, OPT_FORCE},
+    {"print-config", no_argument, NULL, OPT_PRINT_CONFIG},
+    {"quiet", no_argument, NULL, OPT_QUIET},
+    {"progress", no_argument, NULL, OPT_PROGRESS},
+    {"log", no_argument, NULL, OPT_LOG},
+    {NULL, 0, NULL, 0},
+};
+
 int main(int argc, char **argv)
 {
+    if (argc < 2) {
+        cli_usage_short("dfsph-solve", usage);
+        return EXIT_INPUT;
+    }
     struct run_opts o = {0};
     o.progress = -1;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
@@ -62,66 +108,93 @@ int main(int argc, char **argv)
         return EXIT_RUNTIME;
     o.sets = sets;
     int rc = -1;
-    for (int i = 1; i < argc && rc < 0; i++) {
-        const char *a = argv[i];
-        int has_next = i + 1 < argc;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+    struct cli c;
+    cli_init(&c, argc, argv, "h", longopts);
+    for (int r; rc < 0 && (r = cli_next(&c)) != CLI_END;) {
+        double v;
+        switch (r) {
+        case 'h':
             fputs(usage, stdout);
             rc = EXIT_OK;
-        } else if (strcmp(a, "--help-keys") == 0) {
+            break;
+        case OPT_HELP_KEYS:
             config_keys_markdown(stdout);
             rc = EXIT_OK;
-        } else if (strcmp(a, "--version") == 0) {
+            break;
+        case OPT_VERSION:
             printf("dfsph-solve %s\n", dfsph_version);
             rc = EXIT_OK;
-        } else if (strcmp(a, "--out") == 0 && has_next) {
-            o.out_dir = argv[++i];
-        } else if (strcmp(a, "--set") == 0 && has_next) {
-            sets[o.n_sets++] = argv[++i];
-        } else if ((strcmp(a, "--dx") == 0 || strcmp(a, "--until") == 0) && has_next) {
-            double v;
-            if (!parse_double(argv[i + 1], &v))
-                rc = bad_usage("not a number", argv[i + 1]);
-            size_t n = strlen(argv[i + 1]) + 32;
+            break;
+        case OPT_OUT:
+            o.out_dir = c.arg;
+            break;
+        case OPT_SET:
+            sets[o.n_sets++] = c.arg;
+            break;
+        case OPT_DX:
+        case OPT_UNTIL: {
+            if (!parse_double(c.arg, &v)) {
+                rc = bad_usage("not a number", c.arg);
+                break;
+            }
+            size_t n = strlen(c.arg) + 32;
             char *set = malloc(n);
-            snprintf(set, n, "%s=%s", strcmp(a, "--dx") == 0 ? "resolution.dx" : "time.end", argv[++i]);
+            if (!set) {
+                rc = EXIT_RUNTIME;
+                break;
+            }
+            snprintf(set, n, "%s=%s", r == OPT_DX ? "resolution.dx" : "time.end", c.arg);
             owned[n_owned++] = set;
             sets[o.n_sets++] = set;
-        } else if (strcmp(a, "--threads") == 0 && has_next) {
-            double v;
-            if (!parse_double(argv[++i], &v) || v < 1 || v > 1024 || v != (int)v)
-                rc = bad_usage("--threads needs a whole number >= 1", argv[i]);
-            o.threads = (int)v;
-        } else if (strcmp(a, "--checkpoint-every") == 0 && has_next) {
-            if (!parse_double(argv[++i], &o.checkpoint_every) || o.checkpoint_every <= 0)
-                rc = bad_usage("--checkpoint-every needs seconds > 0", argv[i]);
-        } else if (strcmp(a, "--max-wall") == 0 && has_next) {
-            if (!parse_double(argv[++i], &o.max_wall) || o.max_wall <= 0)
-                rc = bad_usage("--max-wall needs seconds > 0", argv[i]);
-        } else if (strcmp(a, "--steps") == 0 && has_next) {
-            double v;
-            if (!parse_double(argv[++i], &v) || v < 1 || v != (long)v)
-                rc = bad_usage("--steps needs a whole number >= 1", argv[i]);
-            o.max_steps = (long)v;
-        } else if (strcmp(a, "--resume") == 0) {
+            break;
+        }
+        case OPT_THREADS:
+            if (!parse_double(c.arg, &v) || v < 1 || v > 1024 || v != (int)v)
+                rc = bad_usage("--threads needs a whole number >= 1", c.arg);
+            else
+                o.threads = (int)v;
+            break;
+        case OPT_CHECKPOINT_EVERY:
+            if (!parse_double(c.arg, &o.checkpoint_every) || o.checkpoint_every <= 0)
+                rc = bad_usage("--checkpoint-every needs seconds > 0", c.arg);
+            break;
+        case OPT_MAX_WALL:
+            if (!parse_double(c.arg, &o.max_wall) || o.max_wall <= 0)
+                rc = bad_usage("--max-wall needs seconds > 0", c.arg);
+            break;
+        case OPT_STEPS:
+            if (!parse_double(c.arg, &v) || v < 1 || v != (long)v)
+                rc = bad_usage("--steps needs a whole number >= 1", c.arg);
+            else
+                o.max_steps = (long)v;
+            break;
+        case OPT_RESUME:
             o.resume = 1;
-        } else if (strcmp(a, "--force") == 0) {
+            break;
+        case OPT_FORCE:
             o.force = 1;
-        } else if (strcmp(a, "--print-config") == 0) {
+            break;
+        case OPT_PRINT_CONFIG:
             o.print_config = 1;
-        } else if (strcmp(a, "--quiet") == 0) {
+            break;
+        case OPT_QUIET:
             o.quiet = 1;
-        } else if (strcmp(a, "--progress") == 0) {
+            break;
+        case OPT_PROGRESS:
             o.progress = 1;
-        } else if (strcmp(a, "--log") == 0) {
+            break;
+        case OPT_LOG:
             o.progress = 0;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            rc = bad_usage(has_next || strcmp(a, "--out") != 0 ? "unknown option or missing value" : "missing value",
-                           a);
-        } else if (!o.scene) {
-            o.scene = a;
-        } else {
-            rc = bad_usage("more than one scene given", a);
+            break;
+        case CLI_OPERAND:
+            if (!o.scene)
+                o.scene = c.arg;
+            else
+                rc = bad_usage("more than one scene given", c.arg);
+            break;
+        default: /* CLI_UNKNOWN, CLI_MISSING, CLI_EXTRA */
+            rc = bad_usage(cli_problem(r), c.opt);
+            break;
         }
     }
     o.force_config = o.resume && o.force;

@@ -80,8 +80,9 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 FAULTSHIM := $(BUILD)/tests/faultshim.so
 
 # dfsph-sweep, the batch driver (pipeline/): SQLite and libconfig, not the solver library
+# (but its command-line convention, solver/cli.c, and the code version)
 SWEEP_SRC := $(wildcard pipeline/sweep*.c pipeline/launch*.c pipeline/study*.c pipeline/db*.c)
-SWEEP_OBJ := $(SWEEP_SRC:%.c=$(BUILD)/%.o)
+SWEEP_OBJ := $(SWEEP_SRC:%.c=$(BUILD)/%.o) $(BUILD)/solver/cli.o $(BUILD)/version.o
 
 PROGRAMS := $(BIN)/dfsph-solve $(BIN)/dfsph-sweep
 

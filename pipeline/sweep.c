@@ -7,7 +7,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "sweep_util.h"
+#include "version.h"
 
 static const char usage[] =
     "usage: dfsph-sweep COMMAND STUDY [ARGS] [options]\n"
@@ -31,7 +33,7 @@ static const char usage[] =
     "\n"
     "STUDY: a name (configs/STUDY.cfg), a study file, or for run and status its database.\n"
     "\n"
-    "options:\n"
+    "options (a value follows its option, --results DIR, or is joined to it, --results=DIR):\n"
     "  --results DIR   where the database and the run directories go (default: results):\n"
     "                  DIR/STUDY.db, DIR/STUDY/<case id>/\n"
     "  --solver PATH   the dfsph-solve to run (default: the one next to dfsph-sweep)\n"
@@ -51,6 +53,7 @@ static const char usage[] =
     "                  waiting driver resubmits the cases that reach it\n"
     "  --array-max N   run, slurm: at most N tasks at once\n"
     "  --no-wait       run, slurm: submit and exit; sync or status records the outcomes\n"
+    "  --version       print the code version and exit\n"
     "  --help          this text\n"
     "\n"
     "SIGTERM, SIGINT or SIGHUP: forwarded to the runs as SIGTERM; they checkpoint, are\n"
@@ -131,8 +134,44 @@ static int parse_int(const char *s, int lo, int hi, int *v)
     return 0;
 }
 
+/* codes of the long options without a short form (above any character) */
+enum {
+    OPT_VERSION = 256,
+    OPT_RESULTS,
+    OPT_SOLVER,
+    OPT_FORCE,
+    OPT_THREADS,
+    OPT_RETRIES,
+    OPT_LAUNCHER,
+    OPT_PARTITION,
+    OPT_TIME_LIMIT,
+    OPT_ARRAY_MAX,
+    OPT_NO_WAIT,
+};
+
+static const struct option longopts[] = {
+    {"help", no_argument, NULL, 'h'},
+    {"version", no_argument, NULL, OPT_VERSION},
+    {"results", required_argument, NULL, OPT_RESULTS},
+    {"solver", required_argument, NULL, OPT_SOLVER},
+    {"force", no_argument, NULL, OPT_FORCE},
+    {"jobs", required_argument, NULL, 'j'},
+    {"threads", required_argument, NULL, OPT_THREADS},
+    {"retries", required_argument, NULL, OPT_RETRIES},
+    {"launcher", required_argument, NULL, OPT_LAUNCHER},
+    {"partition", required_argument, NULL, OPT_PARTITION},
+    {"time-limit", required_argument, NULL, OPT_TIME_LIMIT},
+    {"array-max", required_argument, NULL, OPT_ARRAY_MAX},
+    {"no-wait", no_argument, NULL, OPT_NO_WAIT},
+    {NULL, 0, NULL, 0},
+};
+
 int main(int argc, char **argv)
 {
+    if (argc < 2) {
+        cli_usage_short("dfsph-sweep", usage);
+        return SWEEP_EXIT_INPUT;
+    }
     struct sweep_opts o = {0};
     o.results = "results";
     o.jobs = 0;
@@ -146,40 +185,49 @@ int main(int argc, char **argv)
 
     const char *pos[3] = {NULL, NULL, NULL};
     int n_pos = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has_next = i + 1 < argc;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+    struct cli c;
+    cli_init(&c, argc, argv, "hj:", longopts);
+    for (int r; (r = cli_next(&c)) != CLI_END;) {
+        switch (r) {
+        case 'h':
             fputs(usage, stdout);
             return SWEEP_EXIT_OK;
-        } else if (strcmp(a, "--results") == 0 && has_next) {
-            o.results = argv[++i];
-        } else if (strcmp(a, "--solver") == 0 && has_next) {
-            o.solver = argv[++i];
-        } else if (strcmp(a, "--force") == 0) {
+        case OPT_VERSION:
+            printf("dfsph-sweep %s\n", dfsph_version);
+            return SWEEP_EXIT_OK;
+        case OPT_RESULTS:
+            o.results = c.arg;
+            break;
+        case OPT_SOLVER:
+            o.solver = c.arg;
+            break;
+        case OPT_FORCE:
             o.force = 1;
-        } else if ((strcmp(a, "-j") == 0 || strcmp(a, "--jobs") == 0) && has_next) {
-            if (parse_int(argv[++i], 1, 4096, &o.jobs))
-                return bad_usage("-j needs a whole number >= 1", argv[i]);
-        } else if (strncmp(a, "-j", 2) == 0 && a[2]) {
-            if (parse_int(a + 2, 1, 4096, &o.jobs))
-                return bad_usage("-j needs a whole number >= 1", a);
-        } else if (strcmp(a, "--threads") == 0 && has_next) {
-            if (parse_int(argv[++i], 1, 1024, &o.threads))
-                return bad_usage("--threads needs a whole number >= 1", argv[i]);
-        } else if (strcmp(a, "--retries") == 0 && has_next) {
-            if (parse_int(argv[++i], 0, 1000, &o.retries))
-                return bad_usage("--retries needs a whole number >= 0", argv[i]);
-        } else if (strcmp(a, "--launcher") == 0 && has_next) {
-            o.launcher = argv[++i];
+            break;
+        case 'j':
+            if (parse_int(c.arg, 1, 4096, &o.jobs))
+                return bad_usage("-j needs a whole number >= 1", c.arg);
+            break;
+        case OPT_THREADS:
+            if (parse_int(c.arg, 1, 1024, &o.threads))
+                return bad_usage("--threads needs a whole number >= 1", c.arg);
+            break;
+        case OPT_RETRIES:
+            if (parse_int(c.arg, 0, 1000, &o.retries))
+                return bad_usage("--retries needs a whole number >= 0", c.arg);
+            break;
+        case OPT_LAUNCHER:
+            o.launcher = c.arg;
             if (strcmp(o.launcher, "local") && strcmp(o.launcher, "slurm"))
                 return bad_usage("--launcher: not one of local, slurm", o.launcher);
-        } else if (strcmp(a, "--partition") == 0 && has_next) {
-            o.partition = argv[++i];
+            break;
+        case OPT_PARTITION:
+            o.partition = c.arg;
             if (!o.partition[0] || strpbrk(o.partition, " \t\n"))
                 return bad_usage("--partition needs a partition name", o.partition);
-        } else if (strcmp(a, "--time-limit") == 0 && has_next) {
-            o.time_limit = argv[++i];
+            break;
+        case OPT_TIME_LIMIT:
+            o.time_limit = c.arg;
             o.time_limit_s = slurm_time_seconds(o.time_limit);
             if (o.time_limit_s <= 0)
                 return bad_usage("--time-limit needs a Slurm time (MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS) "
@@ -188,17 +236,21 @@ int main(int argc, char **argv)
             if (o.time_limit_s < 60)
                 return bad_usage("--time-limit: at least 1 minute (the solver needs time to checkpoint before it)",
                                  o.time_limit);
-        } else if (strcmp(a, "--array-max") == 0 && has_next) {
-            if (parse_int(argv[++i], 1, 1000000, &o.array_max))
-                return bad_usage("--array-max needs a whole number >= 1", argv[i]);
-        } else if (strcmp(a, "--no-wait") == 0) {
+            break;
+        case OPT_ARRAY_MAX:
+            if (parse_int(c.arg, 1, 1000000, &o.array_max))
+                return bad_usage("--array-max needs a whole number >= 1", c.arg);
+            break;
+        case OPT_NO_WAIT:
             o.no_wait = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return bad_usage("unknown option or missing value", a);
-        } else if (n_pos < 3) {
-            pos[n_pos++] = a;
-        } else {
-            return bad_usage("too many arguments", a);
+            break;
+        case CLI_OPERAND:
+            if (n_pos == 3)
+                return bad_usage("too many arguments", c.arg);
+            pos[n_pos++] = c.arg;
+            break;
+        default: /* CLI_UNKNOWN, CLI_MISSING, CLI_EXTRA */
+            return bad_usage(cli_problem(r), c.opt);
         }
     }
     if (n_pos == 0)

@@ -16,6 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "io.h"
 #include "metrics.h"
 #include "post.h"
@@ -23,10 +24,12 @@
 #define EXIT_RUNTIME 1
 #define EXIT_BADINPUT 2
 
+static const char usage_line[] = "usage: dfsph-post [options] STUDY";
+
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: dfsph-post [options] STUDY\n"
+            "%s\n"
             "\n"
             "Post-process a study run by dfsph-sweep: the metrics of model.md §4 per case, the power-law\n"
             "fit of Cj, Table 2, figures and a report. STUDY is the study database (results/<study>.db)\n"
@@ -39,7 +42,7 @@ static void usage(FILE *f)
             "  TABLES/        table2.csv, table2.md            (default ROOT/results/<study>)\n"
             "  REPORTS/       report.md, <figure>.png and .svg, data/, gp/ (default ROOT/reports/<study>)\n"
             "\n"
-            "options:\n"
+            "options (a value follows its option, --smooth 0.1, or is joined to it, --smooth=0.1):\n"
             "  --root DIR             project root; the cases' run_dir are relative to it (default: the\n"
             "                         folder above the database's folder, or . for a study name)\n"
             "  --tables DIR           folder of table2.csv and table2.md\n"
@@ -69,7 +72,7 @@ static void usage(FILE *f)
             "exit status: 0 done, 1 runtime failure (an output could not be written, gnuplot failed),\n"
             "2 bad input (no or damaged database, unknown study, damaged run files, an unusable --uncertainty\n"
             "database; nothing is written).\n",
-            METRICS_SMOOTH_DEFAULT);
+            usage_line, METRICS_SMOOTH_DEFAULT);
 }
 
 static int ends_with(const char *s, const char *suf)
@@ -78,51 +81,77 @@ static int ends_with(const char *s, const char *suf)
     return a >= b && strcmp(s + a - b, suf) == 0;
 }
 
+/* codes of the long options without a short form (above any character) */
+enum {
+    OPT_VERSION = 256,
+    OPT_ROOT,
+    OPT_TABLES,
+    OPT_REPORTS,
+    OPT_SMOOTH,
+    OPT_SNAPSHOT_CASES,
+    OPT_SNAPSHOT_TIMES,
+    OPT_UNCERTAINTY,
+    OPT_NO_FIGURES,
+    OPT_KEEP_GOING,
+    OPT_QUIET,
+};
+
+static const struct option longopts[] = {
+    {"help", no_argument, NULL, 'h'},
+    {"version", no_argument, NULL, OPT_VERSION},
+    {"root", required_argument, NULL, OPT_ROOT},
+    {"tables", required_argument, NULL, OPT_TABLES},
+    {"reports", required_argument, NULL, OPT_REPORTS},
+    {"smooth", required_argument, NULL, OPT_SMOOTH},
+    {"snapshot-cases", required_argument, NULL, OPT_SNAPSHOT_CASES},
+    {"snapshot-times", required_argument, NULL, OPT_SNAPSHOT_TIMES},
+    {"uncertainty", required_argument, NULL, OPT_UNCERTAINTY},
+    {"no-figures", no_argument, NULL, OPT_NO_FIGURES},
+    {"keep-going", no_argument, NULL, OPT_KEEP_GOING},
+    {"quiet", no_argument, NULL, OPT_QUIET},
+    {NULL, 0, NULL, 0},
+};
+
 int main(int argc, char **argv)
 {
     const char *study_arg = NULL, *root_opt = NULL, *tables_opt = NULL, *reports_opt = NULL;
     const char *snap_cases = "I25,I25-H0,I25-H2", *snap_times = "auto", *unc_opt = NULL;
     double smooth = METRICS_SMOOTH_DEFAULT;
     int figures = 1, keep_going = 0, quiet = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has_val = i + 1 < argc;
-#define NEED_VALUE()                                                                                                   \
-    do {                                                                                                               \
-        if (!has_val) {                                                                                                \
-            fprintf(stderr, "dfsph-post: option %s needs a value\n", a);                                               \
-            return EXIT_BADINPUT;                                                                                      \
-        }                                                                                                              \
-    } while (0)
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+    struct cli cl;
+    cli_init(&cl, argc, argv, "h", longopts);
+    for (int r; (r = cli_next(&cl)) != CLI_END;) {
+        const char *a = cl.opt, *val = cl.arg;
+        switch (r) {
+        case 'h':
             usage(stdout);
             return 0;
-        } else if (strcmp(a, "--version") == 0) {
+        case OPT_VERSION:
             printf("dfsph-post %s\n", dfsph_version);
             return 0;
-        } else if (strcmp(a, "--root") == 0) {
-            NEED_VALUE();
-            root_opt = argv[++i];
-        } else if (strcmp(a, "--tables") == 0) {
-            NEED_VALUE();
-            tables_opt = argv[++i];
-        } else if (strcmp(a, "--reports") == 0) {
-            NEED_VALUE();
-            reports_opt = argv[++i];
-        } else if (strcmp(a, "--smooth") == 0) {
-            NEED_VALUE();
+        case OPT_ROOT:
+            root_opt = val;
+            break;
+        case OPT_TABLES:
+            tables_opt = val;
+            break;
+        case OPT_REPORTS:
+            reports_opt = val;
+            break;
+        case OPT_SMOOTH: {
             char *end;
-            smooth = strtod(argv[++i], &end);
+            smooth = strtod(val, &end);
             if (*end || !(smooth > 0) || !isfinite(smooth)) {
-                fprintf(stderr, "dfsph-post: --smooth %s: a window in seconds > 0 is needed\n", argv[i]);
+                fprintf(stderr, "dfsph-post: --smooth %s: a window in seconds > 0 is needed\n", val);
                 return EXIT_BADINPUT;
             }
-        } else if (strcmp(a, "--snapshot-cases") == 0) {
-            NEED_VALUE();
-            snap_cases = argv[++i];
-        } else if (strcmp(a, "--snapshot-times") == 0) {
-            NEED_VALUE();
-            snap_times = argv[++i];
+            break;
+        }
+        case OPT_SNAPSHOT_CASES:
+            snap_cases = val;
+            break;
+        case OPT_SNAPSHOT_TIMES:
+            snap_times = val;
             if (strcmp(snap_times, "auto") != 0) {
                 int ok = 1, cnt = 0;
                 for (const char *p = snap_times; *p && ok;) {
@@ -139,32 +168,47 @@ int main(int argc, char **argv)
                     return EXIT_BADINPUT;
                 }
             }
-        } else if (strcmp(a, "--uncertainty") == 0) {
-            NEED_VALUE();
-            unc_opt = argv[++i];
+            break;
+        case OPT_UNCERTAINTY:
+            unc_opt = val;
             if (!unc_opt[0]) {
                 fprintf(stderr, "dfsph-post: --uncertainty needs a database (or none)\n");
                 return EXIT_BADINPUT;
             }
-        } else if (strcmp(a, "--no-figures") == 0) {
+            break;
+        case OPT_NO_FIGURES:
             figures = 0;
-        } else if (strcmp(a, "--keep-going") == 0) {
+            break;
+        case OPT_KEEP_GOING:
             keep_going = 1;
-        } else if (strcmp(a, "--quiet") == 0) {
+            break;
+        case OPT_QUIET:
             quiet = 1;
-        } else if (a[0] == '-') {
+            break;
+        case CLI_OPERAND:
+            if (!study_arg) {
+                study_arg = val;
+            } else {
+                fprintf(stderr, "dfsph-post: one study at a time (%s and %s)\n", study_arg, val);
+                return EXIT_BADINPUT;
+            }
+            break;
+        case CLI_MISSING:
+            fprintf(stderr, "dfsph-post: option %s needs a value\n", a);
+            return EXIT_BADINPUT;
+        case CLI_EXTRA:
+            fprintf(stderr, "dfsph-post: %s: %s (see --help)\n", cli_problem(r), a);
+            return EXIT_BADINPUT;
+        default: /* CLI_UNKNOWN */
             fprintf(stderr, "dfsph-post: unknown option %s (see --help)\n", a);
             return EXIT_BADINPUT;
-        } else if (!study_arg) {
-            study_arg = a;
-        } else {
-            fprintf(stderr, "dfsph-post: one study at a time (%s and %s)\n", study_arg, a);
-            return EXIT_BADINPUT;
         }
-#undef NEED_VALUE
     }
     if (!study_arg) {
-        usage(stderr);
+        if (argc < 2)
+            cli_usage_short("dfsph-post", usage_line);
+        else
+            fprintf(stderr, "dfsph-post: no STUDY given\n(see dfsph-post --help)\n");
         return EXIT_BADINPUT;
     }
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* our messages name the file and what is wrong */

@@ -16,7 +16,7 @@
 #   make split-accuracy  the two split integrators at their time steps against RK4, I25-H2 at 5 mm (reports/validation/)
 #   make acc-ensemble    the merged leapfrog (RKL2, RKL1) and variants against RK4 with round-off members, I25-H2 at 5 mm (~95 min)
 #   make chart           speed against accuracy, flume and Bingham dam break (reports/validation/)
-#   make sweep [PRESET=quick|paper]   the test program (configs/test_program.cfg):
+#   make sweep [PRESET=quick|paper]   the test program (configs/studies/test_program.cfg):
 #                        build, init, run; run it again after any interruption to resume
 #   make WERROR=1        warnings are errors (CI)
 #   make fuzz [FUZZ_SECONDS=60]   build the libFuzzer targets (clang; build/fuzz/) and run
@@ -230,7 +230,7 @@ validate-flume: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_flume.sh conv_flume
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_flume.sh conv_flume_zero
 
-# issue 6: the split integrator's time-step sequence against RK4 (configs/acc_split.cfg)
+# issue 6: the split integrator's time-step sequence against RK4 (configs/studies/acc_split.cfg)
 split-accuracy: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/split_accuracy.sh
 
@@ -238,7 +238,7 @@ acc-ensemble: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/acc_ensemble.sh
 
 # the chart needs the runs of validate-dambreak and validate-flume (it runs them
-# first when they are missing: resumable) and its own variants (configs/chart_flume.cfg)
+# first when they are missing: resumable) and its own variants (configs/studies/chart_flume.cfg)
 chart: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/chart.sh
 

@@ -130,8 +130,8 @@ static int ref_usable(const struct post_study *st, int ref, const char *what, do
 }
 
 /* The free flow and the closed dam a dam run is compared with: of the same slope, and
- * the closest in settings. A study over resolutions (configs/conv_flume.cfg) holds a
- * free and a closed run at every dx; a study over schemes (configs/acc_ensemble.cfg)
+ * the closest in settings. A study over resolutions (configs/studies/conv_flume.cfg) holds a
+ * free and a closed run at every dx; a study over schemes (configs/studies/acc_ensemble.cfg)
  * one per integrator, and per round-off member (numerics.sort_every). So the passes:
  * the same dx, material and numerics, and the same sort_every (0); the same but
  * sort_every (1); the same dx (2); the same slope only (3: what every study got before

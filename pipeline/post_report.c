@@ -141,7 +141,7 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
     const struct post_unc *u = &st->unc;
     if (u->path) {
         sb_printf(&b, "**Numerical uncertainty (±).** %d values of Table 2 carry a band, from the table `gci` of "
-                      "`%s` (scripts/validate_flume.sh: the convergence study configs/conv_flume.cfg at three "
+                      "`%s` (scripts/validate_flume.sh: the convergence study configs/studies/conv_flume.cfg at three "
                       "resolutions). Each row is Roache's grid convergence index (GCI) of the finest level of that study "
                       "for one metric and one kind of run, as a fraction of the finest value: GCI = Fs |f2 − f1| / "
                       "(|f1| (r^p − 1)), with the safety factor Fs = 1.25 where the three levels converge monotonically "

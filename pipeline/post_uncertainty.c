@@ -3,7 +3,7 @@
  * --uncertainty DB).
  *
  * DB holds table gci (written by scripts/validate_flume.sh from the convergence
- * study configs/conv_flume.cfg): per metric (a column of table metrics) and case
+ * study configs/studies/conv_flume.cfg): per metric (a column of table metrics) and case
  * kind, the three levels f1 (fine), f2, f3 of spacing dx_fine_m, dx_fine_m ratio,
  * ..., the convergence ('monotone', 'oscillatory', 'divergent'), the observed order
  * order_p (NULL unless monotone) and Roache's grid convergence index of the finest

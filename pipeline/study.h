@@ -1,9 +1,9 @@
 /*
  * study.h -- study files: a base scene, the axes of a case matrix, per-case
- * amendments and resolution presets, read from a libconfig file in configs/, and
+ * amendments and resolution presets, read from a libconfig file in configs/studies/, and
  * the expansion of the matrix into cases (id, columns, --set overrides).
  *
- * Format (docs: README.md, "Studies"; example: configs/test_program.cfg):
+ * Format (docs: README.md, "Studies"; example: configs/studies/test_program.cfg):
  *
  *   scene = "flume";                       # base scene: a name in configs/ or a path
  *   description = "...";                   # optional

@@ -14,7 +14,7 @@
 static const char usage[] =
     "usage: dfsph-sweep COMMAND STUDY [ARGS] [options]\n"
     "\n"
-    "Run a study (a case matrix over a scene, configs/STUDY.cfg) as a restartable batch of\n"
+    "Run a study (a case matrix over a scene, configs/studies/STUDY.cfg) as a restartable batch of\n"
     "dfsph-solve runs recorded in a SQLite database, RESULTS/STUDY.db.\n"
     "\n"
     "commands:\n"
@@ -31,7 +31,7 @@ static const char usage[] =
     "  sync STUDY              record the Slurm tasks' status files and squeue's view (sacct's\n"
     "                          where accounting works) in the database, in one transaction\n"
     "\n"
-    "STUDY: a name (configs/STUDY.cfg), a study file, or for run and status its database.\n"
+    "STUDY: a name (configs/studies/STUDY.cfg), a study file, or for run and status its database.\n"
     "\n"
     "options (a value follows its option, --results DIR, or is joined to it, --results=DIR):\n"
     "  --results DIR   where the database and the run directories go (default: results):\n"
@@ -94,7 +94,7 @@ int sweep_paths(const struct sweep_opts *o, const char *arg, int need_file, stru
     if (strchr(arg, '/') || ends_with(arg, ".cfg"))
         snprintf(p->study_file, sizeof p->study_file, "%s", arg);
     else
-        snprintf(p->study_file, sizeof p->study_file, "configs/%s.cfg", arg);
+        snprintf(p->study_file, sizeof p->study_file, "configs/studies/%s.cfg", arg); /* beside the scenes of configs/ */
     size_t n = strlen(base);
     if (ends_with(base, ".cfg"))
         n -= 4;

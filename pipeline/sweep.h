@@ -53,7 +53,7 @@ struct sweep_paths {
     char db[4096];
     char runs[4096]; /* RESULTS/<name>: run directories RESULTS/<name>/<id> */
 };
-/* STUDY: a name (configs/NAME.cfg), a study file (*.cfg or a path), or (need_file = 0) a
+/* STUDY: a name (configs/studies/NAME.cfg), a study file (*.cfg or a path), or (need_file = 0) a
  * database RESULTS/NAME.db. 0, or -1 with a message printed. */
 int sweep_paths(const struct sweep_opts *o, const char *arg, int need_file, struct sweep_paths *p);
 

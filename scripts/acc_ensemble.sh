@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # scripts/acc_ensemble.sh -- `make acc-ensemble` (issue 6): the fast path's accuracy
 # against RK4 with the trajectory scatter measured on both sides. Runs
-# configs/acc_ensemble.cfg (I25-H2 at dx = 5 mm to t = 1 s; every scheme several times
+# configs/studies/acc_ensemble.cfg (I25-H2 at dx = 5 mm to t = 1 s; every scheme several times
 # with a round-off perturbation, numerics.sort_every; resumable), post-processes it,
 # and prints per scheme (the case label up to its first '_': rk4, merge, rkl1, m05, lf, split) the
 # members' mean of Hj, Qp, RE and EB, their sample standard deviation, and the mean's
@@ -57,7 +57,7 @@ cat "$T/table"
     echo "<!-- ensemble:begin (scripts/acc_ensemble.sh; do not edit) -->"
     echo "## The fast path against RK4, with round-off members (\`make acc-ensemble\`)"
     echo
-    echo "I25-H2 at dx = 5 mm to t = 1 s (configs/acc_ensemble.cfg); each scheme run with"
+    echo "I25-H2 at dx = 5 mm to t = 1 s (configs/studies/acc_ensemble.cfg); each scheme run with"
     echo "numerics.sort_every = 45-55 (round-off perturbations). Values: members' mean ±"
     echo "sample standard deviation; differences: mean against the RK4 members' mean ± its"
     echo "standard error. EB (energy breaking) of a member against the free flow of its own"

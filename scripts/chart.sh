@@ -2,15 +2,15 @@
 # scripts/chart.sh -- `make chart`: wall time on this machine against error, for the
 # flume case I25-H2 and for the Bingham dam break, with the Pareto front marked.
 #
-#   flume: the four resolutions of configs/conv_flume.cfg (split integrator, cfl 1.5)
-#          and the variants of configs/chart_flume.cfg at dx = 1 cm (RK4, cfl 1, h/dx
-#          1.5, gamma_c 1 and 0.01 1/s), and configs/chart_leapfrog.cfg (the leapfrog
+#   flume: the four resolutions of configs/studies/conv_flume.cfg (split integrator, cfl 1.5)
+#          and the variants of configs/studies/chart_flume.cfg at dx = 1 cm (RK4, cfl 1, h/dx
+#          1.5, gamma_c 1 and 0.01 1/s), and configs/studies/chart_leapfrog.cfg (the leapfrog
 #          split integrator at cfl 1, 10 and 6.67 mm: plain, merged, merged with RKL1),
 #          all with the default scheme; error of Hj, Qp and RE relative to the finest
 #          run of conv_flume (I25-H2-dx4.4); the point's error is the largest of the
 #          three. (EB needs a free-flow run with the same settings: only the
 #          resolutions have one, so EB is listed, not charted.)
-#   dam break: the cases of configs/val_dambreak_bingham.cfg; error = the largest
+#   dam break: the cases of configs/studies/val_dambreak_bingham.cfg; error = the largest
 #          |X(T) - X_ref(T)| over the snapshots, relative to X_ref at the end, against
 #          the finest run with the smallest cut-off (g0.001: H/dx = 20, gamma_c = 0.001).
 #

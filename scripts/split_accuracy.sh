@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # scripts/split_accuracy.sh -- `make split-accuracy` (issue 6): the split integrator
 # (rk4_rkl2) at cfl 1.5, 1, 0.5 and 0.25 against the RK4 reference and an RK4
-# round-off twin, I25-H2 at dx = 5 mm to t = 1 s (configs/acc_split.cfg, resumable).
+# round-off twin, I25-H2 at dx = 5 mm to t = 1 s (configs/studies/acc_split.cfg, resumable).
 # dfsph-post measures Hj, Qp and the retained fraction at the end (RE at t = 1 s; EB
 # needs a free-flow run and is left out); the table gives each relative to the RK4
 # run, and the twin's difference is the round-off band any 2 % claim must clear.
 # The leapfrog split integrator (leapfrog_rkl2) at cfl 0.5, 1 and 1.25 is a second
-# study on the same case (configs/acc_leapfrog.cfg) against the same RK4 run; it
+# study on the same case (configs/studies/acc_leapfrog.cfg) against the same RK4 run; it
 # repeats split_cfl1.5 with the current binary, and the script checks that this run's
 # monitors are the same bits as acc_split's (else the reference does not stand for the
 # current binary, and the script says so).
@@ -61,7 +61,7 @@ awk 'NR == FNR { st[$1] = $2; next }
     echo "<!-- split:begin (scripts/split_accuracy.sh writes this section) -->"
     echo "## The split integrator against RK4 (issue 6)"
     echo
-    echo "I25-H2 at dx = 5 mm to t = 1 s (configs/$S.cfg and configs/$L.cfg; databases \`$DB\`,"
+    echo "I25-H2 at dx = 5 mm to t = 1 s (configs/studies/$S.cfg and configs/studies/$L.cfg; databases \`$DB\`,"
     echo "\`$RESULTS/$L.db\`), 1 thread per run, two runs at a time. $bridge."
     echo "Hj and Qp by dfsph-post's definitions; the retained fraction at t = 1 s (RE's"
     echo "definition, read before the end of the outflow). Differences relative to the RK4 run;"

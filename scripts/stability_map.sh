@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # scripts/stability_map.sh -- `make stability-map`: where the methods fail. Three
 # studies run by dfsph-sweep (resumable: interrupt, run again), one case per variant
-# of the scheme: configs/stab_hydrostatic.cfg (the tank at rest), stab_dambreak.cfg
+# of the scheme: configs/studies/stab_hydrostatic.cfg (the tank at rest), stab_dambreak.cfg
 # (the water column), stab_flume.cfg (I35-H0, the most violent case of the test
 # program, at the quick preset's settings). Variants: the full scheme; no
 # delta-diffusion; no shifting; shifting without its free-surface treatment; the
@@ -115,7 +115,7 @@ fi
     echo "<!-- stability:begin (scripts/stability_map.sh writes this section) -->"
     echo "## Stability map"
     echo
-    echo "One run per variant of the scheme and scene (studies configs/stab_*.cfg, databases"
+    echo "One run per variant of the scheme and scene (studies configs/studies/stab_*.cfg, databases"
     echo "\`$RESULTS/stab_*.db\`, table \`stability\`). Classes, from measured quantities at the"
     echo "end of each run (levels fixed before the runs): blow-up (solver exit 3, with the time"
     echo "of its diagnosis); clumping (more than $(awk -v n=$CLUMP 'BEGIN{print 100*n}') % of the fluid particles with their nearest"
@@ -141,7 +141,7 @@ cat "$T/table"
 # The full scheme must be stable in every case the test program needs: the tank, the
 # dam break, and I35-H0 at the test program's setting (PRESET=paper: variant paper of
 # the flume). The flume's variant full is the quick preset's 1 cm, a first look whose
-# slope film is thinner than two particles (configs/stab_flume.cfg): its class is in
+# slope film is thinner than two particles (configs/studies/stab_flume.cfg): its class is in
 # the table and the report, and does not decide.
 awk -F'\t' '($1 != "flume" && $2 == "full") || ($1 == "flume" && $2 == "paper")' "$T/all" >"$T/deciding"
 bad=$(awk -F'\t' '$3 != "stable" { print $1 " (" $2 "): " $3 }' "$T/deciding")

@@ -2,12 +2,12 @@
 # scripts/validate_dambreak.sh -- `make validate-dambreak`: the two dam breaks of
 # model.md §5 as dfsph-sweep studies (resumable: interrupt it, run it again):
 #
-#   configs/val_dambreak_bingham.cfg  the Bingham block: the cut-off study (gamma_dot_c
+#   configs/studies/val_dambreak_bingham.cfg  the Bingham block: the cut-off study (gamma_dot_c
 #       = 0.001 ... 10 1/s at H/dx = 20), the resolution study (H/dx = 10, 15, 20),
 #       RK4 beside the split integrator, and for the chart h/dx = 1.5 and the leapfrog
 #       at H/dx = 20; X = (x_front - L)/H against T = t sqrt(g/H),
 #       and the arrested front against shallow yield-stress (lubrication) theory;
-#   configs/val_dambreak_water.cfg    the Martin & Moyce (1952) water column at a/20,
+#   configs/studies/val_dambreak_water.cfg    the Martin & Moyce (1952) water column at a/20,
 #       a/40, a/60: front and residual column against tests/data/martin_moyce_1952_*.
 #
 # Every snapshot of every finished case is measured by build/tests/check_dambreak
@@ -192,7 +192,7 @@ fi
     echo "### Bingham block (Komatina & Jovanovic set-up, model.md §5)"
     echo
     echo "L = $L m, H = $H m, tau_y = $tau_y Pa, rho0 = $rho0 kg/m³, slope $theta°; to t = 5 s"
-    echo "(studies: \`configs/$B.cfg\`, database \`$BDB\`, table \`validation_front\`). The front is"
+    echo "(studies: \`configs/studies/$B.cfg\`, database \`$BDB\`, table \`validation_front\`). The front is"
     echo "that of the connected body (check_dambreak --series: the first gap wider than 2 dx in the"
     echo "sorted x of the fluid ends it); 'ahead' counts the drops past it at the end."
     echo

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/validate_flume.sh -- `make validate-flume`: the convergence of the flume
-# metrics (model.md §4) with an uncertainty band. The study configs/conv_flume.cfg
+# metrics (model.md §4) with an uncertainty band. The study configs/studies/conv_flume.cfg
 # (I25, I25-H0, I25-H2 at dx = 15, 10, 6.67 mm) runs through dfsph-sweep
 # (resumable: interrupt it, run it again), dfsph-post measures the metrics, and for
 # every metric and case kind this script computes, from the three levels
@@ -86,9 +86,9 @@ awk '{ printf "| %s | %s | %.1f | %s |\n", $3, $1, 1000 * $2, $4 }' "$T/cases" >
     else
         echo "## Flume convergence: $S"
         echo
-        echo "$(sed -n 's/^description = "\(.*\)";$/\1/p' "configs/$S.cfg"), at the resolutions below"
+        echo "$(sed -n 's/^description = "\(.*\)";$/\1/p' "configs/studies/$S.cfg"), at the resolutions below"
     fi
-    echo "(ratio 1.5; configs/$S.cfg, split integrator at cfl 1.5; database \`$DB\`, table \`gci\`);"
+    echo "(ratio 1.5; configs/studies/$S.cfg, split integrator at cfl 1.5; database \`$DB\`, table \`gci\`);"
     echo "the GCI uses the finest three levels (every level's metrics: table \`metrics\`)."
     echo "Observed order p and Roache's grid convergence index of the finest level (safety factor"
     echo "1.25 where the three levels converge monotonically, 3 otherwise; the method and its"

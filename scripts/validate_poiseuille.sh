@@ -2,7 +2,7 @@
 # scripts/validate_poiseuille.sh -- `make validate-poiseuille`: the convergence of
 # the three plane Poiseuille flows (Newtonian, Bingham, Herschel-Bulkley) against
 # their closed forms (model.md §5), as three studies run by dfsph-sweep:
-# configs/conv_poiseuille_{newtonian,bingham,hb}.cfg, 20, 30, 40 and 60 particles
+# configs/studies/conv_poiseuille_{newtonian,bingham,hb}.cfg, 20, 30, 40 and 60 particles
 # across the channel. Interrupt it at any time; run it again to resume.
 #
 # For every finished case, build/tests/check_poiseuille measures the L2 error of
@@ -87,7 +87,7 @@ fi
     echo
     echo "Body-force-driven plane Poiseuille flow between plates 0.04 m apart, periodic in x"
     echo "(0.024 m), from rest to the steady state, against the closed form with the plug"
-    echo "(configs/poiseuille_*.cfg; studies configs/conv_poiseuille_*.cfg, databases"
+    echo "(configs/poiseuille_*.cfg; studies configs/studies/conv_poiseuille_*.cfg, databases"
     echo "\`$RESULTS/conv_poiseuille_*.db\`, table \`validation_l2\`). L2 error of u_x over the"
     echo "fluid particles at the end time; split integrator (rk4_rkl2) for the"
     echo "yield-stress fluids, as in their scene files. Regenerate: \`make validate-poiseuille\`."

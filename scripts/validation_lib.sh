@@ -7,7 +7,7 @@ RESULTS=${RESULTS:-results}
 REPORT=${REPORT:-reports/validation}
 mkdir -p "$REPORT"
 
-# run_study STUDY [OK_STATUS]: dfsph-sweep init and run of configs/STUDY.cfg into
+# run_study STUDY [OK_STATUS]: dfsph-sweep init and run of configs/studies/STUDY.cfg into
 # RESULTS (resumable); exits the script unless run ends with 0 or OK_STATUS (the
 # stability map accepts 4, some cases failed: blow-ups are what it looks for).
 #
@@ -18,7 +18,7 @@ run_study() {
         [ -f "$RESULTS/$1.db" ] || { echo "$(basename "$0"): no $RESULTS/$1.db (VALIDATE_NO_RUN=1)"; exit 1; }
         return 0
     fi
-    "$BIN/dfsph-sweep" init "configs/$1.cfg" --results "$RESULTS"
+    "$BIN/dfsph-sweep" init "configs/studies/$1.cfg" --results "$RESULTS"
     local st=0
     "$BIN/dfsph-sweep" run "$1" --results "$RESULTS" || st=$?
     [ $st -eq 0 ] || [ $st -eq "${2:-0}" ] ||

@@ -145,7 +145,7 @@ solver_part() {
 CASES="F H0 H2"
 write_study() {
     cat >"$W/sweep/faults_tiny.cfg" <<'EOF'
-# tests/faults.sh: configs/test_tiny.cfg made shorter and coarser (3 cases of 0.04 s)
+# tests/faults.sh: configs/studies/test_tiny.cfg made shorter and coarser (3 cases of 0.04 s)
 scene = "flume";
 description = "fault injection study";
 set = [ "time.end=0.04", "numerics.integrator=\"rk4_rkl2\"", "checkpoint.interval=0.02",

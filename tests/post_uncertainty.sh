@@ -291,7 +291,7 @@ badrow "two rows for one metric and kind" "ALTER TABLE gci RENAME TO g0;
 badrow "a column missing (order_p)" "ALTER TABLE gci DROP COLUMN order_p"
 echo "    (the catalogue: $(wc -l <"$OUT/catalogue.tsv") bad databases)"
 
-# The references of a dam run: a study over resolutions (configs/conv_flume.cfg) has a
+# The references of a dam run: a study over resolutions (configs/studies/conv_flume.cfg) has a
 # free run at every dx; a dam run is compared with the one of its own dx, with another
 # dx only where its own is missing (I25-H0 here; the study above relies on that too).
 echo "  --- references of the same dx first"
@@ -311,7 +311,7 @@ expect "free reference of I25-H0 (dx 0.015: none of its own)" \
 expect "Qp/Qpf of I25-H2 taken from I25-dx10" \
     "$(sqlite3 "$DB" "SELECT note LIKE '% in I25-dx10:%' FROM metric_notes WHERE case_id = 'I25-H2' AND metric = 'qpf_ratio'")" 1
 
-# A study over schemes (configs/acc_ensemble.cfg) has a free run per integrator and per
+# A study over schemes (configs/studies/acc_ensemble.cfg) has a free run per integrator and per
 # round-off member: a dam run is compared with the free run of its own numerics and
 # sort_every first, then of its own numerics, then of its dx.
 echo "  --- references of the same numerics first"

@@ -266,7 +266,7 @@ t_restart_diskfull() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" diskful
 # database, and a rerun with the undisturbed results (tests/faults.sh)
 t_faults() { tests/faults.sh "$BIN" "$TESTBIN" "$OUT/faults"; }
 
-# the batch driver dfsph-sweep on the tiny study configs/test_tiny.cfg (tests/sweep.sh)
+# the batch driver dfsph-sweep on the tiny study configs/studies/test_tiny.cfg (tests/sweep.sh)
 # every SQL statement in pipeline/ is constant text; values are bound (tests/sql_audit.sh)
 t_sql_audit() { tests/sql_audit.sh; }
 t_gci() { tests/gci.sh; }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Tests of dfsph-sweep (issue 4), on the tiny study configs/test_tiny.cfg: the
+# Tests of dfsph-sweep (issue 4), on the tiny study configs/studies/test_tiny.cfg: the
 # flume with 3 cases (F: free flow at dx = 2 cm; H0, H2: dx = 1 cm), end time
 # 0.15 s, checkpoints every 0.02 s of simulated time.
 #
@@ -25,7 +25,7 @@
 set -u
 BIN=$1; W=$2; WHAT=$3
 SWEEP="$BIN/dfsph-sweep"
-STUDY=configs/test_tiny.cfg
+STUDY=configs/studies/test_tiny.cfg
 CASES="F H0 H2"
 END=0.15
 mkdir -p "$W"
@@ -176,14 +176,14 @@ input)
     printf 'cases = ( { id = "H7"; set = ["time.end=1"]; } );\n' | cat $STUDY - >"$d/bad/case.cfg"
     L=$(wc -l <"$d/bad/case.cfg")
     expect_error "amendment of no case" "bad/case.cfg:$L" "key 'cases[0].id'" "'H7'" -- init "$d/bad/case.cfg" --results "$d/r"
-    expect_error "no such study file" "no_such_study.cfg" "cannot open" -- init configs/no_such_study.cfg --results "$d/r"
-    expect_error "no such preset" "configs/test_program.cfg:" "key 'presets'" "no preset 'fast'" "quick, paper" -- \
+    expect_error "no such study file" "no_such_study.cfg" "cannot open" -- init configs/studies/no_such_study.cfg --results "$d/r"
+    expect_error "no such preset" "configs/studies/test_program.cfg:" "key 'presets'" "no preset 'fast'" "quick, paper" -- \
         init test_program fast --results "$d/r"
-    sed 's/"resolution.dx=0.01"/"resolution.dx 0.01"/' configs/test_program.cfg >"$d/bad/test_program.cfg"
+    sed 's/"resolution.dx=0.01"/"resolution.dx 0.01"/' configs/studies/test_program.cfg >"$d/bad/test_program.cfg"
     L=$(grep -n 'resolution.dx 0.01' "$d/bad/test_program.cfg" | cut -d: -f1)
     expect_error "a bad override in a preset" "bad/test_program.cfg:$L" "key 'presets.quick[0]'" -- \
         init "$d/bad/test_program.cfg" quick --results "$d/r"
-    sed 's/^  quick = .*/  quick = "dx";/' configs/test_program.cfg >"$d/bad/test_program.cfg"
+    sed 's/^  quick = .*/  quick = "dx";/' configs/studies/test_program.cfg >"$d/bad/test_program.cfg"
     L=$(grep -n 'quick = "dx"' "$d/bad/test_program.cfg" | cut -d: -f1)
     expect_error "a preset that is not a list" "bad/test_program.cfg:$L" "key 'presets.quick'" "list" -- \
         init "$d/bad/test_program.cfg" quick --results "$d/r"
@@ -210,7 +210,7 @@ input)
     expect_error "case ids A1, a1" "bad/idcase.cfg:3" "key 'cases[1].id'" "differ only in case" -- init "$d/bad/idcase.cfg" --results "$d/r"
     printf 'scene = "flume";\ncases = ( { id = "x\\$(id)"; } );\n' >"$d/bad/idshell.cfg"
     expect_error "case id with \$( )" "bad/idshell.cfg:2" "key 'cases[0].id'" -- init "$d/bad/idshell.cfg" --results "$d/r"
-    sed 's/H0/..\/x/g' configs/test_tiny.cfg >"$d/bad/up2.cfg"
+    sed 's/H0/..\/x/g' configs/studies/test_tiny.cfg >"$d/bad/up2.cfg"
     mkdir -p "$d/bad/odd name's dir" && cp "$d/bad/up2.cfg" "$d/bad/odd name's dir/"
     expect_error "study in a folder with spaces and quotes" "odd name's dir/up2.cfg:" "label" -- init "$d/bad/odd name's dir/up2.cfg" --results "$d/r"
     expect_error "unknown option" "--bogus" -- run test_tiny --bogus
@@ -258,7 +258,7 @@ input)
     # a changed matrix: H5 removed, H6 added
     mkdir -p "$d/m"
     sed 's/{ label = "H5"; kind = "open";   value = 0.05; }/{ label = "H6"; kind = "open"; value = 0.06; }/' \
-        configs/test_program.cfg >"$d/m/test_program.cfg"
+        configs/studies/test_program.cfg >"$d/m/test_program.cfg"
     out=$("$SWEEP" init "$d/m/test_program.cfg" quick --results "$d/tp"); rc=$?
     say "changed matrix: $(tr '\n' ' ' <<<"$out")"
     check "3 new (H6), the 3 H5 cases reported and kept (24 rows, 3 with in_study = 0)" bash -c \

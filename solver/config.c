@@ -181,6 +181,28 @@ static struct cfg *cfg_new(const char *origin)
     return c;
 }
 
+/* The top-level setting that makes a file a study of dfsph-sweep (pipeline/study.h)
+ * rather than a scene: `presets`, `axes` or `cases` (a study without axes lists its
+ * cases), none of them a scene key; NULL if none. */
+static const char *study_key(const config_t *lc)
+{
+    static const char *const keys[] = {"presets", "axes", "cases"};
+    const config_setting_t *root = config_root_setting(lc);
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+        if (config_setting_get_member(root, keys[i]))
+            return keys[i];
+    return NULL;
+}
+
+int cfg_file_is_study(const char *path)
+{
+    config_t lc;
+    config_init(&lc);
+    int study = config_read_file(&lc, path) == CONFIG_TRUE && study_key(&lc) != NULL;
+    config_destroy(&lc);
+    return study;
+}
+
 int cfg_load(struct cfg **out, const char *path, struct cfg_error *err)
 {
     *out = NULL;
@@ -195,6 +217,13 @@ int cfg_load(struct cfg **out, const char *path, struct cfg_error *err)
         snprintf(err->msg, sizeof err->msg, "%s:%d: syntax error: %s",
                  config_error_file(&c->lc) ? config_error_file(&c->lc) : path, config_error_line(&c->lc),
                  config_error_text(&c->lc));
+        cfg_free(c);
+        return -1;
+    }
+    /* a study given as a scene: say what it is, not that its first key is unknown */
+    const char *sk = study_key(&c->lc);
+    if (sk) {
+        cfg_fail(c, sk, err, "this is a study: use dfsph-sweep (dfsph-sweep plan %s)", path);
         cfg_free(c);
         return -1;
     }

@@ -56,7 +56,11 @@ struct key_spec {
 extern const struct key_spec config_keys[];
 extern const int config_n_keys;
 
+/* A study file (pipeline/study.h: a `presets`, `axes` or `cases` setting) is refused
+ * with a message that says so. */
 int cfg_load(struct cfg **out, const char *path, struct cfg_error *err);
+/* 1 if path is a readable libconfig file with the settings of a study. */
+int cfg_file_is_study(const char *path);
 /* Parse a config from a string (used for checkpoints); `origin` names it in messages. */
 int cfg_load_string(struct cfg **out, const char *text, const char *origin, struct cfg_error *err);
 int cfg_set(struct cfg *c, const char *assignment, struct cfg_error *err);

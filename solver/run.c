@@ -102,17 +102,67 @@ static int write_text_atomic(const char *path, const char *text)
     return rc;
 }
 
-/* Resolve SCENE: a path, or a name looked up as configs/NAME.cfg. */
-static void scene_path(const char *scene, char *buf, size_t n)
+static int cmp_names(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* "a, b, c": the scenes of configs/ (their names, without .cfg; the studies of
+ * configs/studies/ and any study put in configs/ left out), sorted; "" if none. */
+static void list_scenes(char *buf, size_t n)
+{
+    buf[0] = '\0';
+    DIR *d = opendir("configs");
+    if (!d)
+        return;
+    char *names[256], path[4400];
+    int k = 0;
+    struct stat st;
+    for (struct dirent *e; (e = readdir(d)) && k < 256;) {
+        size_t len = strlen(e->d_name);
+        if (len <= 4 || strcmp(e->d_name + len - 4, ".cfg") != 0)
+            continue;
+        snprintf(path, sizeof path, "configs/%s", e->d_name);
+        if (stat(path, &st) != 0 || !S_ISREG(st.st_mode) || cfg_file_is_study(path))
+            continue;
+        names[k] = strndup(e->d_name, len - 4);
+        if (names[k])
+            k++;
+    }
+    closedir(d);
+    qsort(names, (size_t)k, sizeof names[0], cmp_names);
+    size_t len = 0;
+    for (int i = 0; i < k; i++) {
+        if (len < n)
+            len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? ", " : "", names[i]);
+        free(names[i]);
+    }
+}
+
+/* Resolve SCENE: a path (it exists, or it has a '/' or ends in .cfg), or a name
+ * looked up as configs/NAME.cfg, or, to be refused with a message that says so
+ * (config.c), as the study configs/studies/NAME.cfg. A name found nowhere: -1, with
+ * a message in msg that lists the scenes there are. */
+static int scene_path(const char *scene, char *buf, size_t n, char *msg, size_t mn)
 {
     struct stat st;
-    if (stat(scene, &st) == 0 || strchr(scene, '/')) {
+    size_t len = strlen(scene);
+    if (stat(scene, &st) == 0 || strchr(scene, '/') || (len > 4 && strcmp(scene + len - 4, ".cfg") == 0)) {
         snprintf(buf, n, "%s", scene);
-        return;
+        return 0;
     }
     snprintf(buf, n, "configs/%s.cfg", scene);
-    if (stat(buf, &st) != 0)
-        snprintf(buf, n, "%s", scene);
+    if (stat(buf, &st) == 0)
+        return 0;
+    snprintf(buf, n, "configs/studies/%s.cfg", scene);
+    if (stat(buf, &st) == 0)
+        return 0;
+    char names[2048];
+    list_scenes(names, sizeof names);
+    if (names[0])
+        snprintf(msg, mn, "no scene '%s': neither a file nor configs/%s.cfg; the scenes in configs/: %s", scene, scene,
+                 names);
+    else
+        snprintf(msg, mn, "no scene '%s': neither a file nor configs/%s.cfg, and no scenes in configs/ here (run from "
+                 "the project root, or give the scene file's path)", scene, scene);
+    return -1;
 }
 
 static void fmt_hms(double s, char *buf, size_t n)
@@ -341,7 +391,10 @@ int run_main(const struct run_opts *o)
 
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* damaged files are reported by us, not by HDF5's stack dumps */
     install_signals(); /* a SIGTERM during set-up is honoured at the first step: checkpoint, exit 75 */
-    scene_path(o->scene, path, sizeof path);
+    if (scene_path(o->scene, path, sizeof path, msg, sizeof msg)) {
+        fprintf(stderr, "dfsph-solve: %s\n", msg);
+        return EXIT_INPUT;
+    }
     if (params_load(path, o->sets, o->n_sets, &cfg, &par, &err)) {
         fprintf(stderr, "dfsph-solve: %s\n", err.msg);
         return EXIT_INPUT;

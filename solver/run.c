@@ -507,9 +507,14 @@ int run_main(const struct run_opts *o)
         free(r.physics);
         return EXIT_RUNTIME;
     }
+    /* what runs, in one line: enough to tell a log's run from another's */
     if (!o->quiet)
-        fprintf(stderr, "dfsph-solve %s: scene '%s', %d fluid + %d ghost particles, dx = %g m, h = %g m, %d threads\n",
-                dfsph_version, par.scene, s->pt.n_fluid, s->pt.n_ghost, par.dx, par.h, omp_get_max_threads());
+        fprintf(stderr,
+                "dfsph-solve %s: scene '%s' (%s), %d fluid + %d ghost particles, dx = %g m, h = %g m, to t = %g s, "
+                "integrator %s%s, %d threads, into %s\n",
+                dfsph_version, par.scene, path, s->pt.n_fluid, s->pt.n_ghost, par.dx, par.h, par.t_end,
+                integrator_name[par.integrator], par.viscous_merge ? " (viscous_merge)" : "", omp_get_max_threads(),
+                o->out_dir);
 
     if (!resumed) {
         sample_monitors(&r, 0);

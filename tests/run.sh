@@ -33,6 +33,9 @@ integrator_opts() {
 t_kernel() { "$TESTBIN/test_kernel"; }
 t_neighbour() { "$TESTBIN/test_neighbour"; }
 t_input_errors() { tests/input_errors.sh "$BIN" "$OUT/input_errors"; }
+# the command line of the three programs: --opt VALUE and --opt=VALUE, unknown options,
+# --version, no arguments; dfsph-solve on a missing scene and on a study (tests/cli.sh)
+t_cli() { tests/cli.sh "$BIN" "$OUT/cli"; }
 
 t_hydrostatic() {
     solve configs/hydrostatic.cfg --out "$OUT/hydrostatic" && "$TESTBIN/check_hydrostatic" "$OUT/hydrostatic/final.h5"
@@ -302,7 +305,7 @@ t_post_study() { tests/post_study.sh "$BIN" "$OUT/post" study "$TESTBIN"; }
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
-ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog viscous_startup poiseuille_bingham
+ALL=(kernel neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog viscous_startup poiseuille_bingham
      poiseuille_hb dambreak_water surface_shift threads outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
      post_uncertainty gci)

@@ -42,6 +42,12 @@ static const char *const colours[] = {"#000000", "#1f77b4", "#d62728", "#2ca02c"
                                       "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
 #define N_COLOURS ((int)(sizeof colours / sizeof colours[0]))
 
+/* the colour maps of the particle figures: speed (turbo-like), other fields (viridis) */
+const char plot_palette_speed[] = "set palette defined (0 '#30123b', 0.2 '#4686fb', 0.4 '#1ae4b6', 0.6 '#a2fc3c', "
+                                  "0.8 '#fbb938', 1 '#7a0403')";
+const char plot_palette_field[] = "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', "
+                                  "1 '#fde725')";
+
 static struct figure *figure_add(struct plot_ctx *x, const char *name, const char *caption)
 {
     if (x->figs->n >= (int)(sizeof x->figs->f / sizeof x->figs->f[0]))
@@ -625,9 +631,8 @@ static void fig_snapshots(struct plot_ctx *x, const struct post_case *c)
     }
     sb_printf(&body, "set size ratio -1\nset xrange [%g:%g]\nset yrange [%g:%g]\nset cbrange [0:%g]\n", xmin, xmax,
               ymin, ymax, vmax > 0 ? vmax : 1);
-    sb_printf(&body, "set palette defined (0 '#30123b', 0.2 '#4686fb', 0.4 '#1ae4b6', 0.6 '#a2fc3c', 0.8 '#fbb938', "
-                     "1 '#7a0403')\nset cblabel 'speed (m/s)'\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n"
-                     "unset key\n");
+    sb_printf(&body, "%s\nset cblabel 'speed (m/s)'\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nunset key\n",
+              plot_palette_speed);
     sb_printf(&body, "set multiplot layout %d,1 title '%s: particles coloured by speed'\n", ns, c->id);
     for (int k = 0; k < ns; k++)
         sb_printf(&body,
@@ -694,9 +699,8 @@ static void fig_snapshots(struct plot_ctx *x, const struct post_case *c)
     }
     sb_printf(&body, "set size ratio -1\nset xrange [%g:%g]\nset yrange [%g:%g]\nset cbrange [%g:%g]\n", wx0, wx1, wy0,
               wy1, pmin / 1000, pmax / 1000);
-    sb_printf(&body, "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n"
-                     "set cblabel 'p (kPa)'\n"
-                     "set xlabel 'x (m)'\nset ylabel 'y (m)'\nunset key\n");
+    sb_printf(&body, "%s\nset cblabel 'p (kPa)'\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nunset key\n",
+              plot_palette_field);
     sb_printf(&body, "set multiplot layout %d,1 title '%s: pressure near the outlet'\n", ns, c->id);
     for (int k = 0; k < ns; k++)
         sb_printf(&body,
@@ -756,4 +760,21 @@ int plot_all(const struct post_study *st, const struct plot_options *o, struct f
         return -1;
     }
     return 0;
+}
+
+/* ---------------------------------------------------------------- for the other reports */
+
+int plot_figure(const struct plot_options *o, struct figure_list *figs, const char *name, const char *caption, int w,
+                int h, const struct strbuf *data, const struct strbuf *body, char *msg, size_t n)
+{
+    struct plot_ctx x = {NULL, o, figs, 0, ""};
+    int rc = figure_draw(&x, name, caption, w, h, data, body);
+    if (rc)
+        snprintf(msg, n, "%s", x.msg);
+    return rc;
+}
+
+int plot_gnuplot(const char *dir, const char *name, char *msg, size_t n)
+{
+    return run_gnuplot(dir, name, msg, n);
 }

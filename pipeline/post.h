@@ -215,11 +215,18 @@ int post_case_resolve(struct post_case *c, const char *config_text, const char *
  * that names the file and what is wrong. */
 int post_case_load(struct post_case *c, const char *root, char *msg, size_t n);
 
+/* Load one run directory without a study (dfsph-post RUN_DIR): its configuration
+ * (DIR/config.resolved.cfg, written at the start, so an unfinished run has one) into
+ * c->id = the folder's name, c->run_dir = dir, and its monitor series (DIR/monitors.h5,
+ * written at each checkpoint). 0, or -1 with msg naming the file. */
+int post_run_load(struct post_case *c, const char *dir, char *msg, size_t n);
+
 /* Particles of a snapshot (fluid and ghosts), for the flow-field figures. */
 struct snapshot {
     double t;
     int n;
     double *x, *y, *speed, *p;
+    double *visc; /* apparent viscosity, Pa s; NULL in a file without it */
     int *kind;
 };
 /* Read root/run_dir/name (snap_NNNNNN.h5 or final.h5). 0 or -1 with msg. */
@@ -272,6 +279,16 @@ struct figure_list {
  * stay). */
 int plot_all(const struct post_study *st, const struct plot_options *o, struct figure_list *figs, char *msg, size_t n);
 
+/* One figure of another report (the run report, the comparison): as the study's
+ * figures are drawn (data/<name>.dat, gp/<name>.gp, <name>.png and .svg in o->dir,
+ * redrawn only when changed), added to figs. 0 or -1 with msg. */
+int plot_figure(const struct plot_options *o, struct figure_list *figs, const char *name, const char *caption, int w,
+                int h, const struct strbuf *data, const struct strbuf *body, char *msg, size_t n);
+/* Run gnuplot on gp/<name>.gp in dir (its log: gp/<name>.log). 0 or -1 with msg. */
+int plot_gnuplot(const char *dir, const char *name, char *msg, size_t n);
+/* the gnuplot palettes of the particle figures (speed; other fields) */
+extern const char plot_palette_speed[], plot_palette_field[];
+
 struct report_options {
     const char *dir;
     const char *db_path;
@@ -280,5 +297,24 @@ struct report_options {
 };
 int post_report_write(const struct post_study *st, const struct table *t2, const struct figure_list *figs,
                       const struct report_options *o, char *msg, size_t n);
+
+/* ---------------------------------------------------------------- post_run.c */
+
+/* dfsph-post RUN_DIR: one run's report (monitor series, frames, animations). */
+enum post_colour { COLOUR_SPEED, COLOUR_PRESSURE, COLOUR_VISCOSITY };
+extern const char *const post_colour_name[]; /* "speed", "pressure", "viscosity", NULL */
+struct post_run_options {
+    const char *dir;        /* where the report goes */
+    double smooth;          /* s, as the study's metrics */
+    enum post_colour colour;
+    int max_frames;         /* snapshots drawn, evenly spread (first and last among them) */
+    int width;              /* pixels of a frame */
+    int gif_delay_cs;       /* between the animation's frames, 1/100 s */
+    int figures;            /* 0: report.md only */
+    int quiet;
+};
+/* 0; or -1 with msg, *bad_input = 1 when the run directory or its files are unusable
+ * (then nothing is written) */
+int post_run_report(const char *run_dir, const struct post_run_options *o, char *msg, size_t n, int *bad_input);
 
 #endif

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "io.h"
@@ -22,6 +23,9 @@
 
 #define EXIT_RUNTIME 1
 #define EXIT_BADINPUT 2
+/* the run report's frames: enough for a smooth animation of a 5 s run (every
+ * 0.125 s) at a size a report can hold */
+#define POST_RUN_FRAMES_DEFAULT 40
 
 static void usage(FILE *f)
 {
@@ -78,12 +82,45 @@ static int ends_with(const char *s, const char *suf)
     return a >= b && strcmp(s + a - b, suf) == 0;
 }
 
+static int is_dir(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
+}
+
+static int parse_colour(const char *s)
+{
+    for (int k = 0; post_colour_name[k]; k++)
+        if (strcmp(s, post_colour_name[k]) == 0)
+            return k;
+    return -1;
+}
+
+/* dfsph-post RUN_DIR: the report of one run (post_run.c) */
+static int run_report(const char *dir, const char *reports_opt, double smooth, int colour, int max_frames,
+                      int figures, int quiet)
+{
+    char out[4200];
+    if (reports_opt)
+        snprintf(out, sizeof out, "%s", reports_opt);
+    else
+        snprintf(out, sizeof out, "%s/report", dir);
+    struct post_run_options o = {out, smooth, (enum post_colour)colour, max_frames, 900, 12, figures, quiet};
+    char msg[4600];
+    int bad = 0;
+    if (post_run_report(dir, &o, msg, sizeof msg, &bad) != 0) {
+        fprintf(stderr, "dfsph-post: %s\n", msg);
+        return bad ? EXIT_BADINPUT : EXIT_RUNTIME;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *study_arg = NULL, *root_opt = NULL, *tables_opt = NULL, *reports_opt = NULL;
     const char *snap_cases = "I25,I25-H0,I25-H2", *snap_times = "auto", *unc_opt = NULL;
     double smooth = METRICS_SMOOTH_DEFAULT;
-    int figures = 1, keep_going = 0, quiet = 0;
+    int figures = 1, keep_going = 0, quiet = 0, colour = COLOUR_SPEED, max_frames = POST_RUN_FRAMES_DEFAULT;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int has_val = i + 1 < argc;
@@ -146,6 +183,22 @@ int main(int argc, char **argv)
                 fprintf(stderr, "dfsph-post: --uncertainty needs a database (or none)\n");
                 return EXIT_BADINPUT;
             }
+        } else if (strcmp(a, "--colour") == 0 || strcmp(a, "--color") == 0) {
+            NEED_VALUE();
+            colour = parse_colour(argv[++i]);
+            if (colour < 0) {
+                fprintf(stderr, "dfsph-post: --colour %s: one of speed, pressure, viscosity\n", argv[i]);
+                return EXIT_BADINPUT;
+            }
+        } else if (strcmp(a, "--frames") == 0) {
+            NEED_VALUE();
+            char *end;
+            long v = strtol(argv[++i], &end, 10);
+            if (*end || v < 1 || v > 10000) {
+                fprintf(stderr, "dfsph-post: --frames %s: a whole number from 1 to 10000\n", argv[i]);
+                return EXIT_BADINPUT;
+            }
+            max_frames = (int)v;
         } else if (strcmp(a, "--no-figures") == 0) {
             figures = 0;
         } else if (strcmp(a, "--keep-going") == 0) {
@@ -168,6 +221,8 @@ int main(int argc, char **argv)
         return EXIT_BADINPUT;
     }
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* our messages name the file and what is wrong */
+    if (is_dir(study_arg))
+        return run_report(study_arg, reports_opt, smooth, colour, max_frames, figures, quiet);
 
     /* the database and the project root (paths are bounded, so that derived paths fit) */
     const char *paths[] = {study_arg, root_opt, tables_opt, reports_opt, unc_opt};

@@ -304,6 +304,62 @@ int post_case_load(struct post_case *c, const char *root, char *msg, size_t n)
 
 /* ---------------------------------------------------------------- snapshots */
 
+/* the whole text file at path (NUL-terminated, malloc'd), or NULL */
+static char *read_text_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t len = 0, cap = 8192;
+    char *buf = malloc(cap);
+    for (size_t k; buf && (k = fread(buf + len, 1, cap - len - 1, f)) > 0;) {
+        len += k;
+        if (len + 1 == cap) {
+            char *nb = realloc(buf, cap *= 2);
+            if (!nb)
+                free(buf);
+            buf = nb;
+        }
+    }
+    if (buf && ferror(f)) {
+        free(buf);
+        buf = NULL;
+    }
+    fclose(f);
+    if (buf)
+        buf[len] = '\0';
+    return buf;
+}
+
+int post_run_load(struct post_case *c, const char *dir, char *msg, size_t n)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/config.resolved.cfg", dir);
+    char *config = read_text_file(path);
+    if (!config) {
+        snprintf(msg, n, "%s: %s (not a run directory of dfsph-solve?)", path, strerror(errno));
+        return -1;
+    }
+    /* the case's name: the folder's own name ("runs/i25/" -> i25) */
+    char name[4096];
+    snprintf(name, sizeof name, "%s", dir);
+    for (size_t k = strlen(name); k > 1 && name[k - 1] == '/'; k--)
+        name[k - 1] = '\0';
+    const char *base = strrchr(name, '/');
+    c->id = strdup(base && base[1] ? base + 1 : name);
+    c->run_dir = strdup(dir);
+    c->status = strdup("run");
+    int rc = c->id && c->run_dir && c->status ? post_case_resolve(c, config, path, msg, n) : -1;
+    free(config);
+    if (rc)
+        return -1;
+    snprintf(path, sizeof path, "%s/monitors.h5", dir);
+    if (load_monitors(c, path, msg, n))
+        return -1;
+    c->has_results = 1;
+    return 0;
+}
+
 int post_snapshot_read(const char *path, struct snapshot *sn, char *msg, size_t n)
 {
     memset(sn, 0, sizeof *sn);
@@ -360,9 +416,20 @@ int post_snapshot_read(const char *path, struct snapshot *sn, char *msg, size_t 
         H5Dclose(dp);
     if (dk >= 0)
         H5Dclose(dk);
-    H5Fclose(f);
     free(xy);
     free(uv);
+    if (rc == 0 && H5Lexists(f, "particles/viscosity", H5P_DEFAULT) > 0) {
+        /* optional: only the run report colours by it */
+        hid_t dv = H5Dopen2(f, "particles/viscosity", H5P_DEFAULT);
+        hsize_t dv1[1];
+        sn->visc = malloc((size_t)(sn->n > 0 ? sn->n : 1) * sizeof(double));
+        if (dv < 0 || !sn->visc || io_dataset_shape(dv, 1, sizeof(double), dv1) != 1 || dv1[0] != (hsize_t)sn->n ||
+            (sn->n > 0 && H5Dread(dv, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, sn->visc) < 0))
+            rc = -1;
+        if (dv >= 0)
+            H5Dclose(dv);
+    }
+    H5Fclose(f);
     if (rc) {
         snprintf(msg, n, "%s: the particle datasets cannot be read (damaged file)", path);
         post_snapshot_free(sn);
@@ -376,6 +443,7 @@ void post_snapshot_free(struct snapshot *sn)
     free(sn->y);
     free(sn->speed);
     free(sn->p);
+    free(sn->visc);
     free(sn->kind);
     memset(sn, 0, sizeof *sn);
 }

@@ -299,13 +299,51 @@ t_fuzz_replay() {
 t_metrics() { "$TESTBIN/test_metrics"; }
 t_post_errors() { tests/post_study.sh "$BIN" "$OUT/post" errors "$TESTBIN"; }
 t_post_study() { tests/post_study.sh "$BIN" "$OUT/post" study "$TESTBIN"; }
+# dfsph-post RUN_DIR: one run's report (post_run.c) from a short flume run with 5 snapshots
+t_post_run() {
+    local d="$OUT/post_run" r="$OUT/post_run/report" rc=0 nsnap size fr
+    solve configs/flume.cfg --out "$d" --dx 0.02 --until 0.4 --set output.interval=0.1 --threads 1 || return 1
+    "$BIN/dfsph-post" "$d" --quiet || return 1
+    nsnap=$(ls "$d"/snap_*.h5 | wc -l)
+    # the monitor figure at the size its script asks for; one frame per snapshot in each
+    # frame, all of one size, and each animation of that size with one image per frame
+    # images FILE... [check_images options first]: checks them, prints the first line and the summary
+    images() { "$TESTBIN/check_images" "$@" >"$d/images.txt"; local st=$?; head -n 1 "$d/images.txt"; tail -n 1 "$d/images.txt"; return $st; }
+    images --size 1100x980 "$r/run_monitors.png" || rc=1
+    for fr in flume lab; do
+        size=$("$TESTBIN/check_images" "$r/frames/${fr}_0000.png" | awk '$2 == "png" { sub(",", "", $5); print $3 "x" $5 }')
+        [ "${size%x*}" = 900 ] || { echo "  $fr frame $size, not 900 pixels wide  FAIL"; rc=1; }
+        local nfr; nfr=$(ls "$r"/frames/${fr}_*.png | wc -l)
+        echo "  $fr frame: $nfr frames for $nsnap snapshots, $size"
+        [ "$nfr" -eq "$nsnap" ] || rc=1
+        images --size "$size" --frames 1 "$r"/frames/${fr}_*.png || rc=1
+        images --size "$size" --frames "$nsnap" "$r/animation_$fr.gif" || rc=1
+    done
+    # the lab frame shows the slope: the bed's ghost particles (flume frame 0 < x < 1.6 m,
+    # y < 0) descend at -tan(25 deg) = -0.4663 in (X, Z) (the sign of the rotation)
+    awk '/^#/ || NF < 5 { next } $1 > 0 && $1 < 1.6 && $2 < 0 && $2 > -0.05 { n++; sx += $3; sz += $4; sxx += $3 * $3; sxz += $3 * $4 }
+         END { b = (n * sxz - sx * sz) / (n * sxx - sx * sx); e = b + 0.46631
+               printf "  lab frame: the bed descends at %.4f (-tan 25 deg = -0.4663; error %.1e, tolerance 1e-3) from %d particles  %s\n", b, e, n, (e < 1e-3 && e > -1e-3 && n > 50) ? "ok" : "FAIL"
+               exit !(e < 1e-3 && e > -1e-3 && n > 50) }' "$r/data/frames.dat" || rc=1
+    # colour by viscosity (log scale), two frames; bad input: a folder that is no run, a colour
+    "$BIN/dfsph-post" "$d" --quiet --colour viscosity --frames 2 --reports "$d/report_visc" &&
+        images --frames 2 "$d/report_visc/animation_lab.gif" || rc=1
+    local st
+    "$BIN/dfsph-post" "$OUT" --quiet 2>"$d/err.txt"; st=$?
+    echo "  a folder without config.resolved.cfg: exit $st: $(head -c 160 "$d/err.txt")"
+    [ $st -eq 2 ] && [ ! -e "$OUT/report" ] || rc=1
+    "$BIN/dfsph-post" "$d" --quiet --colour density 2>/dev/null; st=$?
+    echo "  --colour density: exit $st (2 expected)"
+    [ $st -eq 2 ] || rc=1
+    return $rc
+}
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
 ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog viscous_startup poiseuille_bingham
      poiseuille_hb dambreak_water surface_shift threads outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
-     post_uncertainty gci)
+     post_run post_uncertainty gci)
 
 # ---------------------------------------------------------------- driver
 

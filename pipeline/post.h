@@ -298,6 +298,14 @@ struct report_options {
 int post_report_write(const struct post_study *st, const struct table *t2, const struct figure_list *figs,
                       const struct report_options *o, char *msg, size_t n);
 
+/* ---------------------------------------------------------------- post_compare.c */
+
+/* dfsph-post --compare A B: the metric-by-metric differences of two post-processed
+ * study databases, into out_dir (compare.csv, compare.md, compare_rel.png). 0, or -1
+ * with msg; *bad_input = 1 when a database is unusable (then nothing is written). */
+int post_compare(const char *a_path, const char *b_path, const char *out_dir, int figures, int quiet, char *msg,
+                 size_t n, int *bad_input);
+
 /* ---------------------------------------------------------------- post_run.c */
 
 /* dfsph-post RUN_DIR: one run's report (monitor series, frames, animations). */

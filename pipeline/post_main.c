@@ -115,10 +115,54 @@ static int run_report(const char *dir, const char *reports_opt, double smooth, i
     return 0;
 }
 
+/* a study argument as a database path: a path as it is, a name as results/NAME.db */
+static void study_db_path(const char *arg, char *buf, size_t n)
+{
+    if (strchr(arg, '/') || ends_with(arg, ".db"))
+        snprintf(buf, n, "%s", arg);
+    else
+        snprintf(buf, n, "results/%s.db", arg);
+}
+
+/* the stem of a database path: results/quick.db -> quick */
+static void db_stem(const char *path, char *buf, size_t n)
+{
+    const char *b = strrchr(path, '/');
+    snprintf(buf, n, "%s", b ? b + 1 : path);
+    if (ends_with(buf, ".db"))
+        buf[strlen(buf) - 3] = '\0';
+}
+
+/* dfsph-post --compare A B (post_compare.c) */
+static int compare_report(const char *a, const char *b, const char *reports_opt, int figures, int quiet)
+{
+    if (!b) {
+        fprintf(stderr, "dfsph-post: --compare needs two study databases (A B)\n");
+        return EXIT_BADINPUT;
+    }
+    char pa[1100], pb[1100], sa[200], sb[200], out[1500];
+    study_db_path(a, pa, sizeof pa);
+    study_db_path(b, pb, sizeof pb);
+    db_stem(pa, sa, sizeof sa);
+    db_stem(pb, sb, sizeof sb);
+    if (reports_opt)
+        snprintf(out, sizeof out, "%s", reports_opt);
+    else
+        snprintf(out, sizeof out, "reports/compare_%s_vs_%s", sa, sb);
+    char msg[4600];
+    int bad = 0;
+    if (post_compare(pa, pb, out, figures, quiet, msg, sizeof msg, &bad) != 0) {
+        fprintf(stderr, "dfsph-post: %s\n", msg);
+        return bad ? EXIT_BADINPUT : EXIT_RUNTIME;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *study_arg = NULL, *root_opt = NULL, *tables_opt = NULL, *reports_opt = NULL;
-    const char *snap_cases = "I25,I25-H0,I25-H2", *snap_times = "auto", *unc_opt = NULL;
+    const char *snap_cases = "I25,I25-H0,I25-H2", *snap_times = "auto", *unc_opt = NULL, *study_b = NULL;
+    int compare = 0;
     double smooth = METRICS_SMOOTH_DEFAULT;
     int figures = 1, keep_going = 0, quiet = 0, colour = COLOUR_SPEED, max_frames = POST_RUN_FRAMES_DEFAULT;
     for (int i = 1; i < argc; i++) {
@@ -199,6 +243,8 @@ int main(int argc, char **argv)
                 return EXIT_BADINPUT;
             }
             max_frames = (int)v;
+        } else if (strcmp(a, "--compare") == 0) {
+            compare = 1;
         } else if (strcmp(a, "--no-figures") == 0) {
             figures = 0;
         } else if (strcmp(a, "--keep-going") == 0) {
@@ -210,6 +256,8 @@ int main(int argc, char **argv)
             return EXIT_BADINPUT;
         } else if (!study_arg) {
             study_arg = a;
+        } else if (compare && !study_b) {
+            study_b = a;
         } else {
             fprintf(stderr, "dfsph-post: one study at a time (%s and %s)\n", study_arg, a);
             return EXIT_BADINPUT;
@@ -221,6 +269,8 @@ int main(int argc, char **argv)
         return EXIT_BADINPUT;
     }
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* our messages name the file and what is wrong */
+    if (compare)
+        return compare_report(study_arg, study_b, reports_opt, figures, quiet);
     if (is_dir(study_arg))
         return run_report(study_arg, reports_opt, smooth, colour, max_frames, figures, quiet);
 

@@ -225,6 +225,31 @@ study() {
     expect "rerun: the same table2.csv and report.md" $? 0
     expect "rerun: figures redrawn" "$(grep -c drawing "$S/post3.err")" 0
 
+    # --compare A B: the study against a copy whose Hj is 10 % higher: +10 % on every Hj,
+    # no other metric moved, the figure drawn, neither database changed; a missing one: exit 2
+    local CB=$S/results/tiny_b.db
+    cp "$DB" "$CB"
+    sqlite3 "$CB" "UPDATE metrics SET hj_m = hj_m * 1.1"
+    post_dump "$DB" >"$S/cmp_a"
+    post_dump "$CB" >"$S/cmp_b"
+    "$POST" --compare "$DB" "$CB" --reports "$S/cmp" --quiet
+    expect "--compare: exit status" $? 0
+    near "--compare: Hj of I25-H0, 100 (B - A) / |A| (%)" \
+        "$(awk -F, '$1 == "I25-H0" && $2 == "hj_m" { print $6 }' "$S/cmp/compare.csv")" 10 1e-9
+    expect "--compare: metric rows with a relative difference other than Hj's, and nonzero" \
+        "$(awk -F, 'NR > 1 && $2 != "hj_m" && $6 != "" && $6 != 0' "$S/cmp/compare.csv" | wc -l)" 0
+    expect "--compare: Hj rows compared" "$(awk -F, '$2 == "hj_m" && $6 != ""' "$S/cmp/compare.csv" | wc -l)" \
+        "$(q "SELECT count(*) FROM metrics WHERE hj_m IS NOT NULL AND hj_m != 0")"
+    figure_ok "$S/cmp/compare_rel"
+    expect "--compare: compare_rel.png and .svg drawn" $? 0
+    post_dump "$DB" | cmp -s - "$S/cmp_a" && post_dump "$CB" | cmp -s - "$S/cmp_b"
+    expect "--compare: both databases unchanged" $? 0
+    "$POST" --compare "$DB" "$S/results/none.db" --reports "$S/cmp_none" --quiet 2>"$S/cmp.err"
+    local cst=$?
+    expect "--compare with a missing database: exit status ($(head -c 100 "$S/cmp.err"))" $cst 2
+    [ ! -e "$S/cmp_none" ]
+    expect "--compare with a missing database: nothing written" $? 0
+
     # damaged run files: exit 2, the message names the file, nothing written.
     # monitors.h5 and final.h5 are sealed (solver/io.h): the whole-file checksum is
     # checked before HDF5 parses a byte, so each damage below is reported as such

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -23,8 +24,11 @@
 
 #define EXIT_RUNTIME 1
 #define EXIT_BADINPUT 2
+/* the run report's frames: enough for a smooth animation of a 5 s run (every
+ * 0.125 s) at a size a report can hold */
+#define POST_RUN_FRAMES_DEFAULT 40
 
-static const char usage_line[] = "usage: dfsph-post [options] STUDY";
+static const char usage_line[] = "usage: dfsph-post [options] STUDY | RUN_DIR | --compare A B";
 
 static void usage(FILE *f)
 {
@@ -34,6 +38,13 @@ static void usage(FILE *f)
             "Post-process a study run by dfsph-sweep: the metrics of model.md §4 per case, the power-law\n"
             "fit of Cj, Table 2, figures and a report. STUDY is the study database (results/<study>.db)\n"
             "or the study's name (then ROOT/results/<name>.db).\n"
+            "\n"
+            "  dfsph-post RUN_DIR      one run's report (finished or not) in RUN_DIR/report (or --reports):\n"
+            "                          the monitor series, a frame per snapshot in the flume and the lab\n"
+            "                          frame, two GIF animations, report.md\n"
+            "  dfsph-post --compare A B   two post-processed studies (databases or names) metric by\n"
+            "                          metric: compare.csv, compare.md, compare_rel.png in\n"
+            "                          reports/compare_A_vs_B (or --reports); neither database is written\n"
             "\n"
             "It writes:\n"
             "  the database   tables metrics, metric_notes, fits, fit_values, jump_models, case_series,\n"
@@ -53,6 +64,8 @@ static void usage(FILE *f)
             "  --snapshot-times LIST  their instants in seconds, e.g. 0.6,1.0,5.0 (the nearest snapshots);\n"
             "                         auto (default): the arrival of the front at the dam section, the\n"
             "                         highest flow depth there, and the end of the run\n"
+            "  --colour FIELD         RUN_DIR: colour the particles by speed (default), pressure or viscosity\n"
+            "  --frames N             RUN_DIR: at most N snapshots drawn, evenly spread (default %d)\n"
             "  --no-figures           database, tables and report only\n"
             "  --keep-going           a 'done' case whose run files are damaged gets NULL metrics with the\n"
             "                         reason instead of stopping (exit status 0)\n"
@@ -72,13 +85,89 @@ static void usage(FILE *f)
             "exit status: 0 done, 1 runtime failure (an output could not be written, gnuplot failed),\n"
             "2 bad input (no or damaged database, unknown study, damaged run files, an unusable --uncertainty\n"
             "database; nothing is written).\n",
-            usage_line, METRICS_SMOOTH_DEFAULT);
+            usage_line, METRICS_SMOOTH_DEFAULT, POST_RUN_FRAMES_DEFAULT);
 }
 
 static int ends_with(const char *s, const char *suf)
 {
     size_t a = strlen(s), b = strlen(suf);
     return a >= b && strcmp(s + a - b, suf) == 0;
+}
+
+static int is_dir(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
+}
+
+static int parse_colour(const char *s)
+{
+    for (int k = 0; post_colour_name[k]; k++)
+        if (strcmp(s, post_colour_name[k]) == 0)
+            return k;
+    return -1;
+}
+
+/* dfsph-post RUN_DIR: the report of one run (post_run.c) */
+static int run_report(const char *dir, const char *reports_opt, double smooth, int colour, int max_frames,
+                      int figures, int quiet)
+{
+    char out[4200];
+    if (reports_opt)
+        snprintf(out, sizeof out, "%s", reports_opt);
+    else
+        snprintf(out, sizeof out, "%s/report", dir);
+    struct post_run_options o = {out, smooth, (enum post_colour)colour, max_frames, 900, 12, figures, quiet};
+    char msg[4600];
+    int bad = 0;
+    if (post_run_report(dir, &o, msg, sizeof msg, &bad) != 0) {
+        fprintf(stderr, "dfsph-post: %s\n", msg);
+        return bad ? EXIT_BADINPUT : EXIT_RUNTIME;
+    }
+    return 0;
+}
+
+/* a study argument as a database path: a path as it is, a name as results/NAME.db */
+static void study_db_path(const char *arg, char *buf, size_t n)
+{
+    if (strchr(arg, '/') || ends_with(arg, ".db"))
+        snprintf(buf, n, "%s", arg);
+    else
+        snprintf(buf, n, "results/%s.db", arg);
+}
+
+/* the stem of a database path: results/quick.db -> quick */
+static void db_stem(const char *path, char *buf, size_t n)
+{
+    const char *b = strrchr(path, '/');
+    snprintf(buf, n, "%s", b ? b + 1 : path);
+    if (ends_with(buf, ".db"))
+        buf[strlen(buf) - 3] = '\0';
+}
+
+/* dfsph-post --compare A B (post_compare.c) */
+static int compare_report(const char *a, const char *b, const char *reports_opt, int figures, int quiet)
+{
+    if (!b) {
+        fprintf(stderr, "dfsph-post: --compare needs two study databases (A B)\n");
+        return EXIT_BADINPUT;
+    }
+    char pa[1100], pb[1100], sa[200], sb[200], out[1500];
+    study_db_path(a, pa, sizeof pa);
+    study_db_path(b, pb, sizeof pb);
+    db_stem(pa, sa, sizeof sa);
+    db_stem(pb, sb, sizeof sb);
+    if (reports_opt)
+        snprintf(out, sizeof out, "%s", reports_opt);
+    else
+        snprintf(out, sizeof out, "reports/compare_%s_vs_%s", sa, sb);
+    char msg[4600];
+    int bad = 0;
+    if (post_compare(pa, pb, out, figures, quiet, msg, sizeof msg, &bad) != 0) {
+        fprintf(stderr, "dfsph-post: %s\n", msg);
+        return bad ? EXIT_BADINPUT : EXIT_RUNTIME;
+    }
+    return 0;
 }
 
 /* codes of the long options without a short form (above any character) */
@@ -94,6 +183,9 @@ enum {
     OPT_NO_FIGURES,
     OPT_KEEP_GOING,
     OPT_QUIET,
+    OPT_COLOUR,
+    OPT_FRAMES,
+    OPT_COMPARE,
 };
 
 static const struct option longopts[] = {
@@ -109,15 +201,20 @@ static const struct option longopts[] = {
     {"no-figures", no_argument, NULL, OPT_NO_FIGURES},
     {"keep-going", no_argument, NULL, OPT_KEEP_GOING},
     {"quiet", no_argument, NULL, OPT_QUIET},
+    {"colour", required_argument, NULL, OPT_COLOUR},
+    {"color", required_argument, NULL, OPT_COLOUR},
+    {"frames", required_argument, NULL, OPT_FRAMES},
+    {"compare", no_argument, NULL, OPT_COMPARE},
     {NULL, 0, NULL, 0},
 };
 
 int main(int argc, char **argv)
 {
     const char *study_arg = NULL, *root_opt = NULL, *tables_opt = NULL, *reports_opt = NULL;
-    const char *snap_cases = "I25,I25-H0,I25-H2", *snap_times = "auto", *unc_opt = NULL;
+    const char *snap_cases = "I25,I25-H0,I25-H2", *snap_times = "auto", *unc_opt = NULL, *study_b = NULL;
     double smooth = METRICS_SMOOTH_DEFAULT;
-    int figures = 1, keep_going = 0, quiet = 0;
+    int figures = 1, keep_going = 0, quiet = 0, colour = COLOUR_SPEED, max_frames = POST_RUN_FRAMES_DEFAULT;
+    int compare = 0;
     struct cli cl;
     cli_init(&cl, argc, argv, "h", longopts);
     for (int r; (r = cli_next(&cl)) != CLI_END;) {
@@ -185,9 +282,31 @@ int main(int argc, char **argv)
         case OPT_QUIET:
             quiet = 1;
             break;
+        case OPT_COLOUR:
+            colour = parse_colour(val);
+            if (colour < 0) {
+                fprintf(stderr, "dfsph-post: --colour %s: one of speed, pressure, viscosity\n", val);
+                return EXIT_BADINPUT;
+            }
+            break;
+        case OPT_FRAMES: {
+            char *end;
+            long v = strtol(val, &end, 10);
+            if (*end || end == val || v < 1 || v > 10000) {
+                fprintf(stderr, "dfsph-post: --frames %s: a whole number from 1 to 10000\n", val);
+                return EXIT_BADINPUT;
+            }
+            max_frames = (int)v;
+            break;
+        }
+        case OPT_COMPARE:
+            compare = 1;
+            break;
         case CLI_OPERAND:
             if (!study_arg) {
                 study_arg = val;
+            } else if (compare && !study_b) {
+                study_b = val;
             } else {
                 fprintf(stderr, "dfsph-post: one study at a time (%s and %s)\n", study_arg, val);
                 return EXIT_BADINPUT;
@@ -212,6 +331,10 @@ int main(int argc, char **argv)
         return EXIT_BADINPUT;
     }
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* our messages name the file and what is wrong */
+    if (compare)
+        return compare_report(study_arg, study_b, reports_opt, figures, quiet);
+    if (is_dir(study_arg))
+        return run_report(study_arg, reports_opt, smooth, colour, max_frames, figures, quiet);
 
     /* the database and the project root (paths are bounded, so that derived paths fit) */
     const char *paths[] = {study_arg, root_opt, tables_opt, reports_opt, unc_opt};

@@ -1,7 +1,9 @@
 /* main.c -- command line of dfsph-solve. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "config.h"
 #include "io.h"
@@ -36,7 +38,11 @@ static const char usage[] =
     "  --help                this text\n"
     "\n"
     "exit status: 0 done, 1 runtime failure, 2 bad input (nothing written), 3 the run\n"
-    "blew up (diagnosis in DIR/blowup.txt), 75 interrupted after a checkpoint (resumable).\n";
+    "blew up (diagnosis in DIR/blowup.txt), 75 interrupted after a checkpoint (resumable).\n"
+    "\n"
+    "Idle OpenMP threads wait passively (they sleep instead of spinning, so a run beside\n"
+    "other work does not slow to a crawl): with neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT\n"
+    "set, dfsph-solve re-executes itself once with OMP_WAIT_POLICY=PASSIVE.\n";
 
 static int bad_usage(const char *msg, const char *arg)
 {
@@ -51,8 +57,49 @@ static int parse_double(const char *s, double *v)
     return end != s && *end == '\0';
 }
 
+/* OpenMP threads that wait at a barrier spin there by default (libgomp: ~300,000 spins,
+ * a few ms, before they sleep). Beside other work on the same cores the spinning
+ * threads take the time slices the working ones need, and a 2-thread run on a loaded
+ * machine crawls (docs/performance.md, "Waiting threads"). So the
+ * solver waits passively unless the user chose (OMP_WAIT_POLICY, its _ALL form, or
+ * GOMP_SPINCOUNT, which libgomp lets override the policy). libgomp reads them once,
+ * in its constructor, before main; setenv here would be too late, and a preinit
+ * function too early (libc resets environ after it). Hence one re-execution of this
+ * same program with the variable set: execv keeps the process (pid, open files,
+ * signal mask, ignored signals, parent), so exit statuses and signals mean what they
+ * did; the variable it sets is the loop guard (the new image sees it and goes on).
+ * The file is the one /proc/self/exe names (not argv[0]: no PATH search), read with
+ * readlink rather than executed as the link itself: under valgrind the link is
+ * valgrind's own tool binary, which refuses to run, while valgrind answers readlink
+ * with the program's path (the new image runs under valgrind again with
+ * --trace-children=yes, natively without). Returns only if the exec failed (say, the
+ * file was replaced since it started: the link then ends in " (deleted)"). */
+static void wait_passively(char **argv)
+{
+    if (getenv("OMP_WAIT_POLICY") || getenv("OMP_WAIT_POLICY_ALL") || getenv("GOMP_SPINCOUNT"))
+        return;
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    int e = errno;
+    if (n > 0 && (size_t)n < sizeof exe - 1) {
+        exe[n] = '\0';
+        if (setenv("OMP_WAIT_POLICY", "PASSIVE", 1) != 0)
+            return;
+        execv(exe, argv);
+        e = errno;
+    } else if (n > 0) {
+        e = ENAMETOOLONG;
+    }
+    unsetenv("OMP_WAIT_POLICY"); /* this image keeps libgomp's default: the environment says so */
+    fprintf(stderr,
+            "dfsph-solve: warning: cannot re-execute itself to wait passively (%s): idle OpenMP "
+            "threads will spin; set OMP_WAIT_POLICY=PASSIVE to avoid it\n",
+            strerror(e));
+}
+
 int main(int argc, char **argv)
 {
+    wait_passively(argv);
     struct run_opts o = {0};
     o.progress = -1;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);

@@ -153,6 +153,40 @@ t_threads() {
     return $rc
 }
 
+t_wait_policy() {
+    # dfsph-solve waits passively unless the user chose (solver/main.c re-executes itself
+    # with OMP_WAIT_POLICY=PASSIVE before libgomp's constructor reads it): libgomp's own
+    # report of the spin count of the image that runs (OMP_DISPLAY_ENV=verbose prints one
+    # per loaded image; the last is the one that runs): 0 with nothing set, the user's
+    # with OMP_WAIT_POLICY or GOMP_SPINCOUNT set. And the re-executed solver is still the
+    # process its parent started: bad input exits 2, SIGTERM to the parent's pid
+    # checkpoints and exits 75. (This file exports OMP_WAIT_POLICY: each case unsets it.)
+    local rc=0 v got st d="$OUT/wait_policy" pid i
+    for v in "none 0" "OMP_WAIT_POLICY=active 30000000000" "OMP_WAIT_POLICY=passive 0" "GOMP_SPINCOUNT=1000 1000"; do
+        set -- $v
+        got=$(env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT OMP_DISPLAY_ENV=verbose $([ "$1" = none ] || echo "$1") \
+            "$SOLVE" --version 2>&1 >/dev/null | sed -n "s/^ *GOMP_SPINCOUNT = '\([0-9]*\)'.*/\1/p" | tail -n 1)
+        if [ "$got" = "$2" ]; then echo "  $1 set: spin count $got  ok"
+        else echo "  $1 set: spin count ${got:-not reported}, expected $2  FAIL"; rc=1; fi
+    done
+    env -u OMP_WAIT_POLICY "$SOLVE" --no-such-option 2>/dev/null; st=$?
+    echo "  bad option, re-executed: exit $st (expected 2)"
+    [ $st -eq 2 ] || rc=1
+    env -u OMP_WAIT_POLICY "$SOLVE" configs/flume.cfg --out "$d" --dx 0.02 --until 5 --quiet \
+        --set checkpoint.interval=0.01 --set output.interval=0 2>"$d.log" &
+    pid=$!
+    for i in $(seq 600); do
+        ls "$d"/checkpoint_*.h5 >/dev/null 2>&1 && break
+        kill -0 $pid 2>/dev/null || break
+        sleep 0.05
+    done
+    kill -TERM $pid 2>/dev/null
+    wait $pid; st=$?
+    echo "  SIGTERM to the pid its parent started, after a checkpoint: exit $st (expected 75)"
+    [ $st -eq 75 ] || { rc=1; cat "$d.log"; }
+    return $rc
+}
+
 t_outputs_inert() {
     # writing a snapshot recomputes derived fields for the file; whatever an integrator
     # carries from step to step must survive it: a run with snapshots every 0.05 s ends
@@ -303,7 +337,7 @@ t_post_study() { tests/post_study.sh "$BIN" "$OUT/post" study "$TESTBIN"; }
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
 ALL=(kernel neighbour input_errors blowup wall_clamp hydrostatic poiseuille_newtonian leapfrog viscous_startup poiseuille_bingham
-     poiseuille_hb dambreak_water surface_shift threads outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
+     poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
      post_uncertainty gci)
 

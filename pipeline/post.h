@@ -122,7 +122,7 @@ struct post_fit {
     double theta; /* NAN for the all-slopes fit */
     double a, b, se_a, se_b, r2;
     int n, ok;
-    char note[256];
+    char note[512];
 };
 
 /* The numerical uncertainty bands (post_uncertainty.c): Roache's grid convergence
@@ -171,6 +171,11 @@ double post_metric_by_name(const struct case_metrics *m, const char *name);
 
 /* Add a note for (case, metric); the note is formatted like printf. */
 void post_note_add(struct post_study *st, const char *case_id, const char *metric, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+/* Add a note for (case, metric), or append "; " and it to the note already there: for
+ * the flags on a value (post_compute.c: Cj < 0, an unresolved outlet), which stand
+ * beside the reason or origin noted first. */
+void post_note_append(struct post_study *st, const char *case_id, const char *metric, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 /* The note for (case, metric), or NULL. */
 const char *post_note_get(const struct post_study *st, const char *case_id, const char *metric);
@@ -230,6 +235,9 @@ void post_snapshot_free(struct snapshot *sn);
 
 /* Compute every metric, note and fit of the study. */
 void post_compute(struct post_study *st);
+/* 1 if case c is a point of the Cj fit of slope theta (NAN: every slope): an open dam
+ * with Cj >= 0 and Hc/h_max (why Cj < 0 is left out: post_compute.c). */
+int post_cj_fit_point(const struct post_case *c, double theta);
 
 /* ---------------------------------------------------------------- post_uncertainty.c */
 

@@ -11,6 +11,7 @@
  * metric is NAN (NULL) with a note that names the run and the reason.
  */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -298,11 +299,17 @@ static void compute_case(struct post_study *st, int i)
             post_note_add(st, id, "cj", "Hj0 from the closed dam %s, whose material or numerics differ", z->id);
         if (z) {
             double hj0 = z->m.h_max_s;
-            if (hj0 > 0)
-                m->cj = metrics_cj(m->hj, hj0);
-            else
+            if (!(hj0 > 0)) {
                 post_note_add(st, id, "cj", "Hj0 = 0 in %s: the flow did not reach section %s by t = %g s", z->id,
                               z->depth_section, z->m.t_end);
+            } else {
+                m->cj = metrics_cj(m->hj, hj0);
+                if (m->cj < 0) /* flagged, and left out of the fits (post_cj_fit_point) */
+                    post_note_append(st, id, "cj",
+                                     "Cj = %.4g < 0: Hj = %.4g m is above Hj0 = %.4g m of the closed dam %s; left out "
+                                     "of the fits Cj = a (Hc/h_max)^b, which cannot take a raised jump",
+                                     m->cj, m->hj, hj0, z->id);
+            }
         }
     }
 }
@@ -311,6 +318,31 @@ static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
+}
+
+/* A Cj below 0 is left out of the fits: the open dam raised the jump above the closed
+ * dam's (at dx = 1 cm the one-particle outlets of I25-H1 and I35-H1 read -0.022 and
+ * -0.036, `make sweep PRESET=quick`). a (Hc/h_max)^b has the sign of a at every
+ * Hc/h_max > 0, and the reductions (Cj > 0) make a positive, so no a, b comes near such
+ * a point: it would only pull the curve down; the log-linear start cannot take its log
+ * either (metrics.h, 4.). Cj = 0 stays: the law's limit. The case's note says so. */
+int post_cj_fit_point(const struct post_case *c, double theta)
+{
+    return c->kind == KIND_OPEN && (!isfinite(theta) || fabs(c->theta_deg - theta) <= 1e-9) && isfinite(c->m.cj) &&
+           isfinite(c->m.hc_over_hmax) && c->m.cj >= 0;
+}
+
+/* append to a fixed-size note (truncated at its size) */
+static void note_cat(char *note, size_t size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void note_cat(char *note, size_t size, const char *fmt, ...)
+{
+    size_t len = strlen(note);
+    if (len + 1 >= size)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(note + len, size - len, fmt, ap);
+    va_end(ap);
 }
 
 static void fit_one(struct post_study *st, double theta)
@@ -326,16 +358,22 @@ static void fit_one(struct post_study *st, double theta)
         snprintf(f->scope, sizeof f->scope, "all");
     f->theta = theta;
     double *x = malloc((size_t)st->n * sizeof *x), *y = malloc((size_t)st->n * sizeof *y);
-    int n = 0, n_open = 0;
+    int n = 0, n_open = 0, n_val = 0, n_neg = 0;
+    char neg[384] = ""; /* the runs left out with Cj < 0 */
     for (int i = 0; i < st->n; i++) {
         const struct post_case *c = &st->c[i];
         if (c->kind != KIND_OPEN || (isfinite(theta) && fabs(c->theta_deg - theta) > 1e-9))
             continue;
         n_open++;
-        if (isfinite(c->m.cj) && isfinite(c->m.hc_over_hmax)) {
+        if (!isfinite(c->m.cj) || !isfinite(c->m.hc_over_hmax))
+            continue;
+        n_val++;
+        if (post_cj_fit_point(c, theta)) {
             x[n] = c->m.hc_over_hmax;
             y[n] = c->m.cj;
             n++;
+        } else {
+            note_cat(neg, sizeof neg, "%s%s (Cj = %.4g)", n_neg++ ? ", " : "", c->id, c->m.cj);
         }
     }
     struct powerlaw_fit pf;
@@ -351,12 +389,15 @@ static void fit_one(struct post_study *st, double theta)
     f->r2 = pf.r2;
     f->ok = rc == 0;
     if (rc != 0)
-        snprintf(f->note, sizeof f->note, "no fit: %s (%d open-dam runs, %d with Cj and Hc/h_max)", why, n_open, n);
-    else if (n < n_open)
-        snprintf(f->note, sizeof f->note, "%d of %d open-dam runs have Cj and Hc/h_max (see metric_notes)", n, n_open);
+        note_cat(f->note, sizeof f->note, "no fit: %s (%d open-dam runs, %d with Cj and Hc/h_max)", why, n_open, n_val);
+    else if (n_val < n_open)
+        note_cat(f->note, sizeof f->note, "%d of %d open-dam runs have Cj and Hc/h_max (see metric_notes)", n_val,
+                 n_open);
+    if (n_neg)
+        note_cat(f->note, sizeof f->note, "%s%d left out with Cj < 0, a jump raised above the closed dam's that "
+                 "a (Hc/h_max)^b > 0 cannot take: %s", f->note[0] ? "; " : "", n_neg, neg);
     if (rc == 0 && pf.n == 2)
-        snprintf(f->note + strlen(f->note), sizeof f->note - strlen(f->note), "%sn = 2: exact fit, no standard errors",
-                 f->note[0] ? "; " : "");
+        note_cat(f->note, sizeof f->note, "%sn = 2: exact fit, no standard errors", f->note[0] ? "; " : "");
 }
 
 void post_compute(struct post_study *st)

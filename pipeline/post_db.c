@@ -419,9 +419,7 @@ static int write_all(sqlite3 *db, const struct post_study *s)
         /* the points of the fit */
         for (int i = 0; i < s->n && rc == 0; i++) {
             const struct post_case *c = &s->c[i];
-            if (c->kind != KIND_OPEN || !isfinite(c->m.cj) || !isfinite(c->m.hc_over_hmax))
-                continue;
-            if (isfinite(f->theta) && fabs(c->theta_deg - f->theta) > 1e-9)
+            if (!post_cj_fit_point(c, f->theta))
                 continue;
             p = st[5];
             bind_text(p, 1, c->id);

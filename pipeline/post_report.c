@@ -194,7 +194,19 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
     sb_printf(&b, "Nonlinear least squares on Cj (Levenberg-Marquardt, unweighted, started from the log-linear fit), over "
                   "the open dams (Hc > 0); the closed dam (Cj = 0 at Hc/h_max = 0 by definition) is not a fit point. "
                   "Standard errors from s² (JᵀJ)⁻¹ at the optimum, s² = SSR/(n − 2); R² = 1 − SSR/SST on Cj. "
-                  "`all`: every slope together; `theta=…`: one slope.\n\n");
+                  "`all`: every slope together; `theta=…`: one slope. An open dam with Cj < 0 (its jump above the "
+                  "closed dam's) is left out of every fit: a (Hc/h_max)^b has one sign at every Hc/h_max > 0, "
+                  "positive where the other runs reduce the jump, and cannot take a raised one.");
+    int n_neg = 0;
+    for (int i = 0; i < st->n; i++) {
+        const struct post_case *c = &st->c[i];
+        if (c->kind == KIND_OPEN && isfinite(c->m.cj) && isfinite(c->m.hc_over_hmax) && !post_cj_fit_point(c, NAN))
+            sb_printf(&b, "%s%s (Cj = %.4g)", n_neg++ ? ", " : " Left out here: ", c->id, c->m.cj);
+    }
+    if (n_neg)
+        sb_printf(&b, " (%d point%s; the reason is also in metric_notes).\n\n", n_neg, n_neg == 1 ? "" : "s");
+    else
+        sb_printf(&b, " None is left out here.\n\n");
     sb_printf(&b, "| scope | a | se(a) | b | se(b) | R² | n | note |\n|---|---:|---:|---:|---:|---:|---:|---|\n");
     for (int k = 0; k < st->n_fits; k++) {
         const struct post_fit *f = &st->fits[k];

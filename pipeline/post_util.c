@@ -137,6 +137,30 @@ void post_note_add(struct post_study *st, const char *case_id, const char *metri
     n->note = strdup(text);
 }
 
+void post_note_append(struct post_study *st, const char *case_id, const char *metric, const char *fmt, ...)
+{
+    char text[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    for (int i = 0; i < st->n_notes; i++) {
+        struct post_note *n = &st->notes[i];
+        if (strcmp(n->case_id, case_id) != 0 || strcmp(n->metric, metric) != 0)
+            continue;
+        size_t len = strlen(n->note);
+        char *s = realloc(n->note, len + 2 + strlen(text) + 1);
+        if (!s) {
+            fprintf(stderr, "dfsph-post: out of memory\n");
+            exit(1);
+        }
+        snprintf(s + len, 2 + strlen(text) + 1, "; %s", text);
+        n->note = s;
+        return;
+    }
+    post_note_add(st, case_id, metric, "%s", text);
+}
+
 const char *post_note_get(const struct post_study *st, const char *case_id, const char *metric)
 {
     for (int i = 0; i < st->n_notes; i++)

@@ -11,6 +11,10 @@
 # I25-H4 (open, Hc = 2 and 4 cm, >= 2 dx), I25-H3 (pending: never run), I35 (failed)
 # and I35-H0 (pending). The database is built as dfsph-sweep builds it
 # (tests/post_fixture.sh); dfsph-post does not know the difference.
+# One more run, I25-H0e, the closed dam stopped at 0.34 s while its depth still rises,
+# makes a second study (neg) of I25, I25-H0e, I25-H2 and I25-H4: its Hj0 lies between
+# the two open dams' Hj (at 0.34 s the closed dam's section I reads 0.11 m, the open
+# dams end at 0.15 and 0.05 m), so I25-H2 has Cj < 0, which the fit must leave out.
 set -u
 BIN=$1
 OUT=$2
@@ -76,6 +80,7 @@ study() {
     case_files "$S" I25-H4 25 solids.barrier.y0=0.04 || return 1
     case_files "$S" I35 35 solids.barrier.enabled=false || return 1
     case_files "$S" I35-H0 35 solids.barrier.y0=0 || return 1
+    case_files "$S" I25-H0e 25 solids.barrier.y0=0 time.end=0.34 || return 1
 
     local t0=$SECONDS rc1 rc2
     run_case "$S" I25 & local p1=$!
@@ -84,9 +89,11 @@ study() {
     wait $p2; rc2=$?
     run_case "$S" I25-H2 & p1=$!
     run_case "$S" I25-H4 & p2=$!
+    run_case "$S" I25-H0e & local p3=$!
     wait $p1; rc1=$((rc1 | $?))
     wait $p2; rc2=$((rc2 | $?))
-    echo "  4 runs of 0.40 s at dx = 0.01 m: $((SECONDS - t0)) s"
+    wait $p3; rc1=$((rc1 | $?))
+    echo "  4 runs of 0.40 s and one of 0.34 s at dx = 0.01 m: $((SECONDS - t0)) s"
     [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] || { echo "  the solver failed  FAIL"; return 1; }
 
     post_db_create "$DB" tiny
@@ -224,6 +231,38 @@ study() {
     cmp -s "$S/table2.csv.2" "$S/results/tiny/table2.csv" && cmp -s "$S/report.md.2" "$S/reports/tiny/report.md"
     expect "rerun: the same table2.csv and report.md" $? 0
     expect "rerun: figures redrawn" "$(grep -c drawing "$S/post3.err")" 0
+
+    # Cj < 0: flagged and left out of the fit (post_cj_fit_point)
+    echo "  --- a study with Cj < 0 (closed dam I25-H0e stopped at 0.34 s)"
+    local DBN=$S/results/neg.db
+    post_db_create "$DBN" neg
+    post_db_add_case "$DBN" I25 25 NULL free done $R/I25 "$S/cfg/I25.ov" "$S/cfg/I25.cfg" NULL
+    post_db_add_case "$DBN" I25-H0e 25 0 closed done $R/I25-H0e "$S/cfg/I25-H0e.ov" "$S/cfg/I25-H0e.cfg" NULL
+    post_db_add_case "$DBN" I25-H2 25 0.02 open done $R/I25-H2 "$S/cfg/I25-H2.ov" "$S/cfg/I25-H2.cfg" NULL
+    post_db_add_case "$DBN" I25-H4 25 0.04 open done $R/I25-H4 "$S/cfg/I25-H4.ov" "$S/cfg/I25-H4.cfg" NULL
+    "$POST" "$DBN" --no-figures --quiet --uncertainty none 2>"$S/postn.err"
+    expect "neg: dfsph-post exit status" $? 0
+    qn() { sqlite3 "$DBN" "$1"; }
+    echo "    Cj: $(qn "SELECT group_concat(case_id || ' ' || cj, ', ') FROM metrics WHERE cj IS NOT NULL")"
+    expect "neg: I25-H2 has Cj < 0, I25-H4 Cj > 0 (the premise)" \
+        "$(qn "SELECT (SELECT cj < 0 FROM metrics WHERE case_id = 'I25-H2') || (SELECT cj > 0 FROM metrics
+               WHERE case_id = 'I25-H4')")" 11
+    expect "neg: I25-H2's Cj note says < 0 and left out of the fits" \
+        "$(qn "SELECT note LIKE 'Cj = -% < 0: Hj = % m is above Hj0 = % m of the closed dam I25-H0e; left out of the fits%'
+               FROM metric_notes WHERE case_id = 'I25-H2' AND metric = 'cj'")" 1
+    expect "neg: I25-H4's Cj has no such note" \
+        "$(qn "SELECT count(*) FROM metric_notes WHERE case_id = 'I25-H4' AND metric = 'cj' AND note LIKE '%< 0%'")" 0
+    expect "neg: the fit's points (all slopes, theta = 25)" \
+        "$(qn "SELECT group_concat(case_id || '/' || scope) FROM fit_values")" "I25-H4/all,I25-H4/theta=25"
+    expect "neg: fit n (one point left: no fit)" "$(qn "SELECT n || ' ' || quote(a) FROM fits WHERE scope = 'all'")" \
+        "1 NULL"
+    local fnote
+    fnote=$(qn "SELECT note FROM fits WHERE scope = 'all'")
+    echo "    fit note: $fnote"
+    expect "neg: the fit's note counts and names the point left out" \
+        "$(grep -c "; 1 left out with Cj < 0, .*: I25-H2 (Cj = -[0-9.]*)$" <<<"$fnote")" 1
+    expect "neg: report.md names it in the fit section" \
+        "$(grep -c "Left out here: I25-H2 (Cj = -[0-9.]*) (1 point" "$S/reports/neg/report.md")" 1
 
     # damaged run files: exit 2, the message names the file, nothing written.
     # monitors.h5 and final.h5 are sealed (solver/io.h): the whole-file checksum is

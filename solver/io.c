@@ -604,12 +604,52 @@ int io_write_particle_content(hid_t f, struct sim *s, const char *config_text)
     return rc;
 }
 
+/* /fluid/<field> of a snapshot: HDF5 virtual datasets, each the fluid rows
+ * [n_ghost, n) of /particles/<field> in the same file ("."), with its units. They
+ * hold no data of their own (a mapping of a few hundred bytes each), and let a
+ * reader that knows no row selection see the fluid alone: snapshots.xmf's grid
+ * "fluid" points at them. (XDMF's HyperSlab would do it without them, but ParaView
+ * 5.11's Xdmf3 readers crash on a HyperSlab item; its XDMF reader reads it.) */
+static int write_fluid_views(hid_t file, const struct particles *pt)
+{
+    hid_t grp = H5Gcreate2(file, "fluid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (grp < 0)
+        return -1;
+    int rc = 0;
+    for (int fi = 0; fi < n_particle_fields && rc == 0; fi++) {
+        const struct field_desc *fd = &particle_fields[fi];
+        const int rank = fd->ncomp == 1 ? 1 : 2;
+        hsize_t all[2] = {(hsize_t)pt->n, (hsize_t)fd->ncomp}, fluid[2] = {(hsize_t)pt->n_fluid, (hsize_t)fd->ncomp};
+        hsize_t start[2] = {(hsize_t)pt->n_ghost, 0};
+        hid_t mtype = fd->type == 0 ? H5T_NATIVE_DOUBLE : fd->type == 1 ? H5T_NATIVE_INT : H5T_NATIVE_INT64;
+        hid_t vspace = H5Screate_simple(rank, fluid, NULL), sspace = H5Screate_simple(rank, all, NULL);
+        hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+        char src[64];
+        snprintf(src, sizeof src, "/particles/%s", fd->name);
+        /* no fluid left (all of it out through the outflow): an empty plain dataset */
+        if (pt->n_fluid > 0 &&
+            (H5Sselect_hyperslab(sspace, H5S_SELECT_SET, start, NULL, fluid, NULL) < 0 ||
+             H5Pset_virtual(dcpl, vspace, ".", src, sspace) < 0))
+            rc = -1;
+        hid_t d = rc ? -1 : H5Dcreate2(grp, fd->name, mtype, vspace, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+        if (d < 0 || io_attr_string(d, "units", fd->units) != 0)
+            rc = -1;
+        if (d >= 0)
+            H5Dclose(d);
+        H5Pclose(dcpl);
+        H5Sclose(sspace);
+        H5Sclose(vspace);
+    }
+    H5Gclose(grp);
+    return rc;
+}
+
 int io_write_particle_file(struct sim *s, const char *path, const char *config_text, const char *site)
 {
     hid_t f = io_mem_file();
     if (f < 0)
         return -1;
-    if (io_write_particle_content(f, s, config_text) != 0) {
+    if (io_write_particle_content(f, s, config_text) != 0 || write_fluid_views(f, &s->pt) != 0) {
         H5Fclose(f);
         errno = EIO;
         return -1;
@@ -617,7 +657,7 @@ int io_write_particle_file(struct sim *s, const char *path, const char *config_t
     return io_commit_file(f, path, site);
 }
 
-int io_write_xdmf(const char *dir, int n, const double *times, const int *index, const int *npart)
+int io_write_xdmf(const char *dir, int n, const double *times, const int *index, const int *npart, int n_ghost)
 {
     char path[4200], tmp[4300];
     snprintf(path, sizeof path, "%s/snapshots.xmf", dir);
@@ -626,43 +666,42 @@ int io_write_xdmf(const char *dir, int n, const double *times, const int *index,
     if (!f)
         return -1;
     fprintf(f, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n");
-    fprintf(f, "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
-    for (int k = 0; k < n; k++) {
-        char file[64];
-        snprintf(file, sizeof file, "snap_%06d.h5", index[k]);
-        int np = npart[k];
-        fprintf(f, "   <Grid Name=\"snap_%06d\" GridType=\"Uniform\">\n", index[k]);
-        fprintf(f, "    <Time Value=\"%.9g\"/>\n", times[k]);
-        fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%d\" NodesPerElement=\"1\"/>\n", np);
-        fprintf(f, "    <Geometry GeometryType=\"XY\">\n");
-        fprintf(f,
-                "     <DataItem Dimensions=\"%d 2\" NumberType=\"Float\" Precision=\"8\" "
-                "Format=\"HDF\">%s:/particles/position</DataItem>\n",
-                np, file);
-        fprintf(f, "    </Geometry>\n");
-        for (int fi = 0; fi < n_particle_fields; fi++) {
-            const struct field_desc *fd = &particle_fields[fi];
-            if (strcmp(fd->name, "position") == 0)
-                continue;
-            const char *nt = fd->type == 0 ? "Float" : "Int";
-            int prec = fd->type == 1 ? 4 : 8;
-            fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n", fd->name,
-                    fd->ncomp == 2 ? "Vector" : "Scalar");
-            if (fd->ncomp == 2)
+    /* ParaView shows each temporal grid as a block: the fluid alone first (the
+     * snapshot's /fluid views), since the ghosts (mirror particles behind the walls)
+     * hide the flow near every wall; then every particle (/particles) */
+    for (int fluid_only = 1; fluid_only >= 0; fluid_only--) {
+        fprintf(f, "  <Grid Name=\"%s\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+                fluid_only ? "fluid" : "all_particles");
+        for (int k = 0; k < n; k++) {
+            char file[64];
+            snprintf(file, sizeof file, "snap_%06d.h5", index[k]);
+            int np = fluid_only ? npart[k] - n_ghost : npart[k];
+            fprintf(f, "   <Grid Name=\"snap_%06d\" GridType=\"Uniform\">\n", index[k]);
+            fprintf(f, "    <Time Value=\"%.9g\"/>\n", times[k]);
+            fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%d\" NodesPerElement=\"1\"/>\n",
+                    np);
+            for (int fi = 0; fi < n_particle_fields; fi++) {
+                const struct field_desc *fd = &particle_fields[fi];
+                int geometry = strcmp(fd->name, "position") == 0;
+                if (geometry)
+                    fprintf(f, "    <Geometry GeometryType=\"XY\">\n");
+                else
+                    fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n", fd->name,
+                            fd->ncomp == 2 ? "Vector" : "Scalar");
+                char dims[48];
+                snprintf(dims, sizeof dims, fd->ncomp == 2 ? "%d 2" : "%d", np);
                 fprintf(f,
-                        "     <DataItem Dimensions=\"%d 2\" NumberType=\"%s\" Precision=\"%d\" "
-                        "Format=\"HDF\">%s:/particles/%s</DataItem>\n",
-                        np, nt, prec, file, fd->name);
-            else
-                fprintf(f,
-                        "     <DataItem Dimensions=\"%d\" NumberType=\"%s\" Precision=\"%d\" "
-                        "Format=\"HDF\">%s:/particles/%s</DataItem>\n",
-                        np, nt, prec, file, fd->name);
-            fprintf(f, "    </Attribute>\n");
+                        "     <DataItem Dimensions=\"%s\" NumberType=\"%s\" Precision=\"%d\" "
+                        "Format=\"HDF\">%s:/%s/%s</DataItem>\n",
+                        dims, fd->type == 0 ? "Float" : "Int", fd->type == 1 ? 4 : 8, file,
+                        fluid_only ? "fluid" : "particles", fd->name);
+                fprintf(f, geometry ? "    </Geometry>\n" : "    </Attribute>\n");
+            }
+            fprintf(f, "   </Grid>\n");
         }
-        fprintf(f, "   </Grid>\n");
+        fprintf(f, "  </Grid>\n");
     }
-    fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
+    fprintf(f, " </Domain>\n</Xdmf>\n");
     /* as every other file of a run: whole on disk before it replaces the old one */
     int rc = ferror(f) || fflush(f) != 0 || fsync(fileno(f)) != 0 ? -1 : 0;
     int e = errno;

@@ -134,8 +134,11 @@ int io_dataset_shape(hid_t d, int max_rank, size_t elem_size, hsize_t *dims);
 int io_fsync_path(const char *path);
 int io_fsync_dir(const char *dir);
 
-/* XDMF index of the snapshots (times[k], files[k]) of a run, rewritten atomically.
+/* XDMF index of the snapshots of a run (snap_<index[k]>.h5 at times[k], npart[k] rows
+ * of which the first n_ghost are ghosts: their number never changes in a run), rewritten
+ * atomically. Two temporal grids: "fluid", the fluid particles alone (each snapshot's
+ * /fluid views), and "all_particles", fluid and ghosts (/particles; select with kind).
  * 0, or -1 with errno set (the old index untouched). */
-int io_write_xdmf(const char *dir, int n, const double *times, const int *index, const int *npart);
+int io_write_xdmf(const char *dir, int n, const double *times, const int *index, const int *npart, int n_ghost);
 
 #endif

@@ -295,7 +295,8 @@ static int write_snapshot(struct run *r)
     run_outputs_add_snapshot(&r->out, r->out.next_snap, s->t, s->pt.n);
     /* the index is part of the run's output: a run whose index lacks a snapshot is not
      * finished (the resume from the previous checkpoint writes both again) */
-    if (io_write_xdmf(r->o->out_dir, r->out.n_snaps, r->out.snap_t, r->out.snap_idx, r->out.snap_np) != 0) {
+    if (io_write_xdmf(r->o->out_dir, r->out.n_snaps, r->out.snap_t, r->out.snap_idx, r->out.snap_np,
+                      s->pt.n_ghost) != 0) {
         fprintf(stderr, "\ndfsph-solve: cannot write %s/snapshots.xmf: %s\n", r->o->out_dir, strerror(errno));
         return -1;
     }

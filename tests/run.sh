@@ -187,6 +187,46 @@ t_wait_policy() {
     return $rc
 }
 
+# the values of dataset DSET of FILE, comma-separated (rows START.. COUNT of them if given)
+h5vals() { h5dump -y -w 0 -A 0 -d "$2" ${3:+-s "$3" -c "$4"} "$1" | awk 'f { gsub(/ /, ""); print; exit } /DATA \{/ { f = 1 }'; }
+
+# snapshots.xmf of a run directory: its grid "fluid" has, for every snapshot, as many
+# particles as the snapshot's n_fluid, read from the snapshot's /fluid views, and those
+# are its fluid rows: /particles/kind is 1 at row n_ghost - 1 and 0 from n_ghost on,
+# /fluid/kind all 0, /fluid/id the ids of /particles rows n_ghost..; its grid
+# "all_particles" has n_fluid + n_ghost from /particles
+check_xmf_fluid() {
+    local d=$1 rc=0 nsnap=0 grid snap ne src nf ng f kinds want
+    while read -r grid snap ne src; do
+        f=$d/$snap.h5
+        nf=$(h5dump -a n_fluid "$f" | sed -n 's/^ *(0): //p')
+        ng=$(h5dump -a n_ghost "$f" | sed -n 's/^ *(0): //p')
+        if [ "$grid" = fluid ]; then
+            nsnap=$((nsnap + 1))
+            want=$(printf '1'; printf ',0%.0s' $(seq "$nf"))
+            kinds=$(h5vals "$f" /particles/kind $((ng - 1)) $((nf + 1)))
+            if [ "$ne" != "$nf" ] || [ "$src" != "$snap.h5:/fluid/position" ] || [ "$kinds" != "$want" ] ||
+                [ "$(h5vals "$f" /fluid/kind)" != "${want#1,}" ] ||
+                [ "$(h5vals "$f" /fluid/id)" != "$(h5vals "$f" /particles/id "$ng" "$nf")" ]; then
+                echo "  snapshots.xmf grid fluid, $snap: $ne particles from $src; the file: n_fluid $nf, n_ghost $ng;" \
+                     "/particles/kind from row $((ng - 1)), /fluid/kind or /fluid/id not those of the fluid rows  FAIL"
+                rc=1
+            fi
+        elif [ "$ne" != $((nf + ng)) ] || [ "$src" != "$snap.h5:/particles/position" ]; then
+            echo "  snapshots.xmf grid all_particles, $snap: $ne particles from $src, the file $nf + $ng  FAIL"; rc=1
+        fi
+    done < <(awk '/<Grid Name="(fluid|all_particles)"/ { split($0, q, "\""); grid = q[2] }
+                  /<Grid Name="snap_/ { split($0, q, "\""); snap = q[2] }
+                  /NumberOfElements=/ { match($0, /NumberOfElements="[0-9]+"/); ne = substr($0, RSTART + 18, RLENGTH - 19) }
+                  /<Geometry/ { geo = 1 } /<\/Geometry>/ { geo = 0 }
+                  geo && /Format="HDF"/ { src = $0; sub(/.*Format="HDF">/, "", src); sub(/<.*/, "", src); print grid, snap, ne, src }' \
+             "$d/snapshots.xmf")
+    [ $nsnap -gt 0 ] || { echo "  snapshots.xmf names no grid fluid with snapshots  FAIL"; rc=1; }
+    [ $rc -eq 0 ] && echo "  snapshots.xmf: grid fluid, $nsnap snapshots, each with the snapshot's n_fluid particles" \
+        "(its /fluid views: rows $ng.. of $((nf + ng)), all kind 0, their ids)  ok"
+    return $rc
+}
+
 t_outputs_inert() {
     # writing a snapshot recomputes derived fields for the file; whatever an integrator
     # carries from step to step must survive it: a run with snapshots every 0.05 s ends
@@ -208,6 +248,8 @@ t_outputs_inert() {
             rc=1
         fi
     done
+    # and what the files of a run say about themselves (docs/files.md)
+    check_xmf_fluid "$OUT/inert_rk4_0.05" || rc=1
     return $rc
 }
 

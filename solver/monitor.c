@@ -264,13 +264,29 @@ int monitor_read(struct monitor *m, hid_t file, const char *grp, char *msg, size
     return 0;
 }
 
+/* An attribute of the summary and its unit. An attribute cannot carry attributes of
+ * its own (the datasets carry "units"), so its unit is the string attribute
+ * <name>_units beside it; '/' in a series name becomes '_' (I/h -> I_h_max). */
+static int summary_attr(hid_t g, const char *series, const char *suffix, double v, const char *units)
+{
+    char name[96];
+    snprintf(name, sizeof name, "%s%s", series, suffix);
+    for (char *p = name; *p; p++)
+        if (*p == '/')
+            *p = '_';
+    int rc = io_attr_double(g, name, v);
+    size_t len = strlen(name);
+    snprintf(name + len, sizeof name - len, "_units");
+    return rc | io_attr_string(g, name, units);
+}
+
 int monitor_write_summary(const struct monitor *m, hid_t file, const char *grp)
 {
     hid_t g = H5Gcreate2(file, grp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0)
         return -1;
-    int rc = 0;
-    io_attr_int64(g, "samples", m->n);
+    int rc = io_attr_int64(g, "samples", m->n);
+    rc |= io_attr_string(g, "samples_units", "-");
     for (int c = 1; c < m->ncols; c++) {
         double best = -INFINITY, tbest = 0;
         for (int i = 0; i < m->n; i++) {
@@ -280,17 +296,8 @@ int monitor_write_summary(const struct monitor *m, hid_t file, const char *grp)
                 tbest = m->data[(size_t)i * (size_t)m->ncols];
             }
         }
-        char name[96];
-        snprintf(name, sizeof name, "%s_max", m->name[c]);
-        for (char *p = name; *p; p++)
-            if (*p == '/')
-                *p = '_';
-        rc |= io_attr_double(g, name, m->n ? best : 0.0);
-        snprintf(name, sizeof name, "%s_t_max", m->name[c]);
-        for (char *p = name; *p; p++)
-            if (*p == '/')
-                *p = '_';
-        rc |= io_attr_double(g, name, tbest);
+        rc |= summary_attr(g, m->name[c], "_max", m->n ? best : 0.0, m->units[c]);
+        rc |= summary_attr(g, m->name[c], "_t_max", tbest, "s");
     }
     H5Gclose(g);
     return rc;

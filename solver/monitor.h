@@ -26,7 +26,8 @@
  * each with a "units" attribute: /time, /I/h, /I/u, /I/n, /II/Q, /II/Ek, /II/n
  * (groups named after the sections), /mass/upstream, /mass/outflow, /mass/total,
  * /energy/total; and /summary with attributes <column>_max and <column>_t_max
- * (time of the maximum) for every section column. The file is sealed (io.h: a
+ * (time of the maximum, s) for every column but time, and samples; each with its
+ * unit in the string attribute <attribute>_units. The file is sealed (io.h: a
  * trailer with a checksum of the whole file, checked before HDF5 parses it).
  */
 #ifndef DFSPH_MONITOR_H

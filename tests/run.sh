@@ -227,6 +227,32 @@ check_xmf_fluid() {
     return $rc
 }
 
+# final.h5's /monitors_summary: each maximum has the unit of its series in monitors.h5,
+# each time of a maximum "s", and every attribute its unit beside it (<name>_units)
+check_summary_units() {
+    local d=$1 rc=0 attrs series s a want got n=0
+    attrs=$(h5dump -A -g /monitors_summary "$d/final.h5" |
+        awk '/ATTRIBUTE "/ { split($0, q, "\""); name = q[2] } /^ *\(0\): / { v = $0; sub(/^ *\(0\): /, "", v); gsub(/"/, "", v); print name, v }')
+    series=$(h5ls -r "$d/monitors.h5" | awk '$2 == "Dataset" && $1 != "/time" { print $1 }')
+    for s in $series; do
+        a=${s#/}; a=${a//\//_}
+        want=$(h5dump -a "$s/units" "$d/monitors.h5" | sed -n 's/^ *(0): "\(.*\)"/\1/p')
+        for pair in "${a}_max=$want" "${a}_t_max=s"; do
+            n=$((n + 1))
+            got=$(awk -v k="${pair%%=*}_units" '$1 == k { $1 = ""; sub(/^ /, ""); print }' <<<"$attrs")
+            [ "$got" = "${pair#*=}" ] || { echo "  /monitors_summary ${pair%%=*}: unit '$got', expected '${pair#*=}'  FAIL"; rc=1; }
+        done
+    done
+    local bare
+    bare=$(awk '$1 !~ /_units$/ { print $1 }' <<<"$attrs" | while read -r a; do
+        awk -v k="${a}_units" '$1 == k { f = 1 } END { exit !f }' <<<"$attrs" || echo "$a"; done)
+    [ -z "$bare" ] || { echo "  /monitors_summary attributes without a unit: $bare  FAIL"; rc=1; }
+    [ $n -gt 0 ] || { echo "  no monitor series in $d/monitors.h5  FAIL"; rc=1; }
+    [ $rc -eq 0 ] && echo "  final.h5 /monitors_summary: $n maxima and times of $(wc -w <<<"$series") series, each with" \
+        "its series' unit ($(awk '$1 == "I_h_max_units" || $1 == "II_Q_max_units" { printf "%s %s; ", $1, $2 }' <<<"$attrs")...), samples too  ok"
+    return $rc
+}
+
 t_outputs_inert() {
     # writing a snapshot recomputes derived fields for the file; whatever an integrator
     # carries from step to step must survive it: a run with snapshots every 0.05 s ends
@@ -250,6 +276,7 @@ t_outputs_inert() {
     done
     # and what the files of a run say about themselves (docs/files.md)
     check_xmf_fluid "$OUT/inert_rk4_0.05" || rc=1
+    check_summary_units "$OUT/inert_rk4_0.05" || rc=1
     return $rc
 }
 

@@ -35,7 +35,8 @@
 # "spin300000" (GOMP_SPINCOUNT=300000: libgomp's default when nothing is set, what the
 # solver did before it re-executed itself to wait passively; spelled out, since
 # nothing set now means passive) and "default" (nothing set: passive, solver/main.c);
-# BENCH_WAIT_POLICIES picks others (active, spinN for GOMP_SPINCOUNT=N, default).
+# BENCH_WAIT_POLICIES picks others (active, spinN for GOMP_SPINCOUNT=N, default),
+# BENCH_WAIT_CONDS the conditions (quiet loaded).
 # Each on the machine as it is ("quiet") and with a busy shell loop per core started
 # and killed here ("loaded"), alternating the policies within each of
 # BENCH_WAIT_REPEAT (3) repeats; medians of the solver's wall time (timing.txt,
@@ -129,7 +130,8 @@ wait_table() {
     local case=(configs/flume.cfg --dx "$dx" --until "$until" --threads 2 --set output.interval=0 --quiet)
     declare -A walls load
     for pol in "${policies[@]}"; do policy_env "$pol" >/dev/null; done
-    for cond in quiet loaded; do
+    local conds=(${BENCH_WAIT_CONDS:-quiet loaded})
+    for cond in "${conds[@]}"; do
         if [ $cond = loaded ]; then
             # (timeout: a loop outlives no bench killed with SIGKILL by more than 10 minutes)
             for i in $(seq "$(nproc)"); do timeout 600 bash -c 'while :; do :; done' & LOADERS+=($!); done
@@ -155,14 +157,14 @@ wait_table() {
     echo
     echo "waiting threads: flume dx $dx to t = $until s ($fluid fluid, $steps steps), 2 threads, median wall s of $repeat (all runs)"
     printf '%-8s %-12s %-24s %8s %s\n' cond policy environment median runs
-    for cond in quiet loaded; do
+    for cond in "${conds[@]}"; do
         for pol in "${policies[@]}"; do
             printf '%-8s %-12s %-24s %8s %s\n' "$cond" "$pol" "$(policy_env "$pol" | grep . || echo '(nothing: passive)')" \
                 "$(echo ${walls[$cond-$pol]} | tr ' ' '\n' | sort -g | awk '{ v[NR] = $1 } END { printf "%.3f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }')" \
                 "${walls[$cond-$pol]}"
         done
     done
-    echo "(load average before: quiet ${load[quiet]}, loaded ${load[loaded]}, with $(nproc) busy loops; $(nproc) cores)"
+    echo "(load average before: quiet ${load[quiet]:--}, loaded ${load[loaded]:--}, with $(nproc) busy loops; $(nproc) cores)"
     echo "final.h5 /particles: $((nrun - 1 - ndiff)) of $((nrun - 1)) runs identical to the first (h5diff)"
     [ $ndiff -eq 0 ] || { echo "the wait policy changed the bits"; return 1; }
 }

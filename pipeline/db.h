@@ -6,7 +6,7 @@
  * Tables: schema_version (one row: 1), study (one row), cases (one row per case,
  * the columns of the contract and dfsph-sweep's own), attempts (one row per start
  * of the solver for a case). The full schema, with comments, is `db_schema_sql`
- * in db.c and is copied into README.md.
+ * in db.c and is copied into docs/guide.md.
  *
  * Every change of a case's state is one transaction started with BEGIN IMMEDIATE
  * (db_begin): it takes the write lock before reading, so two drivers that look

@@ -3,7 +3,7 @@
  * study's metrics, Table-2-style results, figures and report (issue 5).
  *
  * Data flow (docs/architecture.md):
- *   results/<study>.db  table cases (written by dfsph-sweep, contract in README.md)
+ *   results/<study>.db  table cases (written by dfsph-sweep, contract in docs/guide.md, "The database")
  *     -> post_db_read        (post_db.c)      the study row and every case
  *     -> post_case_load      (post_runs.c)    each 'done' case: DIR/monitors.h5 series,
  *                                             DIR/final.h5 config and code version,

@@ -3,7 +3,7 @@
  * amendments and resolution presets, read from a libconfig file in configs/studies/, and
  * the expansion of the matrix into cases (id, columns, --set overrides).
  *
- * Format (docs: README.md, "Studies"; example: configs/studies/test_program.cfg):
+ * Format (docs: docs/guide.md, "Studies"; example: configs/studies/test_program.cfg):
  *
  *   scene = "flume";                       # base scene: a name in configs/ or a path
  *   description = "...";                   # optional

@@ -45,7 +45,7 @@ static const char usage[] =
     "  --retries R     run: rerun a case that failed at run time (exit 1, 3, a crash) up\n"
     "                  to R more times (default 0); bad input (exit 2) is never rerun\n"
     "  --launcher L    run: local (default: fork/exec here) or slurm (one job array, one\n"
-    "                  task per case; needs sbatch, squeue, scancel; README: Running on\n"
+    "                  task per case; needs sbatch, squeue, scancel; docs/guide.md: Running on\n"
     "                  a cluster)\n"
     "  --partition P   run, slurm: sbatch --partition\n"
     "  --time-limit T  run, slurm: sbatch --time (MM, MM:SS, HH:MM:SS, D-HH[:MM[:SS]], at\n"

@@ -1,6 +1,6 @@
 # tests/post_fixture.sh -- sourced by tests/post_study.sh and tests/post_uncertainty.sh:
 # build a study database the way dfsph-sweep does (the shared contract, schema version
-# 1, README.md), so that the dfsph-post tests do not depend on the sweep. Only the
+# 1, docs/guide.md), so that the dfsph-post tests do not depend on the sweep. Only the
 # sqlite3 command-line tool is used; text columns (config, overrides) are read from
 # files with readfile(). Also the tests' reporting: pass, flunk (sets fail=1), expect.
 

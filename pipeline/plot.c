@@ -348,13 +348,21 @@ static void fig_vs_x(struct plot_ctx *x, int which)
             for (int k = 0; k < st->n_theta; k++)
                 if (isfinite(pf->theta) && fabs(pf->theta - st->theta[k]) <= 1e-9)
                     col = k + 1;
-            char se[128] = "";
-            if (isfinite(pf->se_a))
-                snprintf(se, sizeof se, " (se %.2g, %.2g)", pf->se_a, pf->se_b);
-            sb_printf(&plots, "%s(x > 0 ? %.10g * x**%.10g : 1/0) with lines lw %s dt %d lc rgb '%s' title "
-                              "'fit %s: a = %.3g, b = %.3g%s, R^2 = %.3f, n = %d'",
-                      blocks ? ", \\\n    " : "", pf->a, pf->b, isfinite(pf->theta) ? "1" : "2",
-                      isfinite(pf->theta) ? 2 : 1, colours[col % N_COLOURS], pf->scope, pf->a, pf->b, se, pf->r2, pf->n);
+            /* the parameters as stored and in the report (post_round's digits) */
+            char se[128] = "", va[32], vb[32], vr[32];
+            if (isfinite(pf->se_a)) {
+                char sa[32], sb[32];
+                post_fmt_double(pf->se_a, sa, sizeof sa);
+                post_fmt_double(pf->se_b, sb, sizeof sb);
+                snprintf(se, sizeof se, " (se %s, %s)", sa, sb);
+            }
+            post_fmt_double(pf->a, va, sizeof va);
+            post_fmt_double(pf->b, vb, sizeof vb);
+            post_fmt_double(pf->r2, vr, sizeof vr);
+            sb_printf(&plots, "%s(x > 0 ? %s * x**%s : 1/0) with lines lw %s dt %d lc rgb '%s' title "
+                              "'fit %s: a = %s, b = %s%s, R^2 = %s, n = %d'",
+                      blocks ? ", \\\n    " : "", va, vb, isfinite(pf->theta) ? "1" : "2",
+                      isfinite(pf->theta) ? 2 : 1, colours[col % N_COLOURS], pf->scope, va, vb, se, vr, pf->n);
             blocks++;
         }
         sb_printf(&body, "set samples 400\nset xrange [0:*]\n");

@@ -47,6 +47,19 @@ int sb_write_file(const struct strbuf *b, const char *path);
 int sb_same_as_file(const struct strbuf *b, const char *path);
 /* The shortest %g form (15 to 17 digits) that reads back to v. */
 void post_fmt_double(double v, char *buf, size_t n);
+
+/* The digits of a value dfsph-post stores and prints (the rule and its reasons:
+ * post_util.c, post_round). */
+enum post_digits {
+    POST_SIG4, /* 4 significant digits: measured values in their units, Fr, ratios */
+    POST_DEC4, /* 4 decimal places: one minus a ratio (Cj, EB, R^2) */
+    POST_DEC2, /* 2 decimal places: RE in per cent (the fraction to 4 decimals) */
+    POST_SIG2  /* 2 significant digits: error estimates (standard errors, bands, orders) */
+};
+/* v rounded to d (NAN and infinities as they are; never -0). */
+double post_round(double v, enum post_digits d);
+/* The digits of a column of table metrics (post_metric_names), or of cj_fit. */
+enum post_digits post_metric_digits(const char *metric);
 /* mkdir -p; 0 or -1 */
 int post_mkdir_p(const char *path);
 
@@ -120,7 +133,8 @@ struct post_note {
 struct post_fit {
     char quantity[16], scope[32];
     double theta; /* NAN for the all-slopes fit */
-    double a, b, se_a, se_b, r2;
+    double a, b, se_a, se_b, r2; /* rounded to their digits (post_round) */
+    double a_exact, b_exact;     /* unrounded: for the fitted values (post_fit_value) */
     int n, ok;
     char note[512];
 };
@@ -245,6 +259,9 @@ void post_compute(struct post_study *st);
 /* 1 if case c is a point of the Cj fit of slope theta (NAN: every slope): an open dam
  * with Cj >= 0 and Hc/h_max (why Cj < 0 is left out: post_compute.c). */
 int post_cj_fit_point(const struct post_case *c, double theta);
+/* The fit's Cj at x = Hc/h_max, from the unrounded a and b, rounded as Cj (NAN
+ * without a fit). */
+double post_fit_value(const struct post_fit *f, double x);
 
 /* ---------------------------------------------------------------- post_uncertainty.c */
 

@@ -100,6 +100,26 @@ static void own_series(struct post_case *c, double w)
     m->qr = metrics_mean_trailing(s->t, s->q, s->n, w);
     m->re = metrics_retention(s->m_up[s->n - 1], s->m_tot[s->n - 1]);
     m->ek_integral = metrics_integral(s->t, s->ek, s->n, INFINITY);
+    /* The maxima and their times to their digits (post_round) before any case reads
+     * them as a reference: each metric is then computed from the values stored beside
+     * it (h_max, u_max, Hj, Hj0, Qp, Qpf in case_series and metrics) and rounded once
+     * more, so that anyone recomputing it from the database gets the stored number. */
+    double *r[] = {&m->h_raw_max, &m->h_raw_tmax, &m->h_max_s, &m->h_tmax_s, &m->u_raw_max, &m->u_raw_tmax,
+                   &m->u_max_s,   &m->u_tmax_s,   &m->q_raw_max, &m->q_raw_tmax, &m->q_max_s, &m->q_tmax_s,
+                   &m->ek_raw_max, &m->ek_raw_tmax, &m->ek_max_s, &m->ek_tmax_s};
+    for (size_t k = 0; k < sizeof r / sizeof r[0]; k++)
+        *r[k] = post_round(*r[k], POST_SIG4);
+}
+
+/* the metrics to their digits (post_round), in the order of post_metric_names */
+static void round_metrics(struct case_metrics *m)
+{
+    double *v[] = {&m->hmax, &m->umax, &m->fr, &m->hj, &m->hj_ffm, &m->hj_mj, &m->qp,
+                   &m->qpf_ratio, &m->qr, &m->re, &m->eb, &m->cj, &m->hc_over_hmax};
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
+        *v[k] = post_round(*v[k], post_metric_digits(post_metric_names[k]));
+    m->hj_pm = post_round(m->hj_pm, POST_SIG4);
+    m->hj_rb = post_round(m->hj_rb, POST_SIG4);
 }
 
 /* why case c has no results, for the notes: "has status 'pending'", ... */
@@ -303,15 +323,22 @@ static void compute_case(struct post_study *st, int i)
                 post_note_add(st, id, "cj", "Hj0 = 0 in %s: the flow did not reach section %s by t = %g s", z->id,
                               z->depth_section, z->m.t_end);
             } else {
-                m->cj = metrics_cj(m->hj, hj0);
-                if (m->cj < 0) /* flagged, and left out of the fits (post_cj_fit_point) */
+                /* rounded here: the sign that decides the fit is the stored one */
+                m->cj = post_round(metrics_cj(m->hj, hj0), post_metric_digits("cj"));
+                if (m->cj < 0) { /* flagged, and left out of the fits (post_cj_fit_point) */
+                    char v[3][32];
+                    post_fmt_double(m->cj, v[0], sizeof v[0]);
+                    post_fmt_double(m->hj, v[1], sizeof v[1]);
+                    post_fmt_double(hj0, v[2], sizeof v[2]);
                     post_note_append(st, id, "cj",
-                                     "Cj = %.4g < 0: Hj = %.4g m is above Hj0 = %.4g m of the closed dam %s; left out "
-                                     "of the fits Cj = a (Hc/h_max)^b, which cannot take a raised jump",
-                                     m->cj, m->hj, hj0, z->id);
+                                     "Cj = %s < 0: Hj = %s m is above Hj0 = %s m of the closed dam %s; left out of "
+                                     "the fits Cj = a (Hc/h_max)^b, which cannot take a raised jump",
+                                     v[0], v[1], v[2], z->id);
+                }
             }
         }
     }
+    round_metrics(m);
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -330,6 +357,11 @@ int post_cj_fit_point(const struct post_case *c, double theta)
 {
     return c->kind == KIND_OPEN && (!isfinite(theta) || fabs(c->theta_deg - theta) <= 1e-9) && isfinite(c->m.cj) &&
            isfinite(c->m.hc_over_hmax) && c->m.cj >= 0;
+}
+
+double post_fit_value(const struct post_fit *f, double x)
+{
+    return f->ok ? post_round(f->a_exact * pow(x, f->b_exact), post_metric_digits("cj_fit")) : NAN;
 }
 
 /* append to a fixed-size note (truncated at its size) */
@@ -373,7 +405,9 @@ static void fit_one(struct post_study *st, double theta)
             y[n] = c->m.cj;
             n++;
         } else {
-            note_cat(neg, sizeof neg, "%s%s (Cj = %.4g)", n_neg++ ? ", " : "", c->id, c->m.cj);
+            char v[32];
+            post_fmt_double(c->m.cj, v, sizeof v);
+            note_cat(neg, sizeof neg, "%s%s (Cj = %s)", n_neg++ ? ", " : "", c->id, v);
         }
     }
     struct powerlaw_fit pf;
@@ -382,11 +416,13 @@ static void fit_one(struct post_study *st, double theta)
     free(x);
     free(y);
     f->n = pf.n;
-    f->a = pf.a;
-    f->b = pf.b;
-    f->se_a = pf.se_a;
-    f->se_b = pf.se_b;
-    f->r2 = pf.r2;
+    f->a_exact = pf.a;
+    f->b_exact = pf.b;
+    f->a = post_round(pf.a, POST_SIG4);
+    f->b = post_round(pf.b, POST_SIG4);
+    f->se_a = post_round(pf.se_a, POST_SIG2);
+    f->se_b = post_round(pf.se_b, POST_SIG2);
+    f->r2 = post_round(pf.r2, POST_DEC4);
     f->ok = rc == 0;
     if (rc != 0)
         note_cat(f->note, sizeof f->note, "no fit: %s (%d open-dam runs, %d with Cj and Hc/h_max)", why, n_open, n_val);
@@ -432,6 +468,6 @@ void post_compute(struct post_study *st)
     for (int i = 0; i < st->n; i++) {
         struct post_case *c = &st->c[i];
         if (c->kind == KIND_OPEN && st->fits[0].ok && isfinite(c->m.hc_over_hmax))
-            c->m.cj_fit = st->fits[0].a * pow(c->m.hc_over_hmax, st->fits[0].b);
+            c->m.cj_fit = post_fit_value(&st->fits[0], c->m.hc_over_hmax);
     }
 }

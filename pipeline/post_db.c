@@ -20,7 +20,9 @@
  *                 dx_case_m, source): the numerical uncertainty band of a metric
  *                 (post_uncertainty.c; empty without --uncertainty's table gci)
  *   table2        view: one row per case in the layout of model.md §6
- * All SQL uses bound parameters.
+ * All SQL uses bound parameters. The numbers are rounded to their digits (post_util.c,
+ * post_round) where they are made, or here for those made or first stored here
+ * (hj_over_h, post_cases' t_end_s and wall_s, uncertainty's order_p).
  */
 #include <math.h>
 #include <sqlite3.h>
@@ -267,7 +269,7 @@ static int write_all(sqlite3 *db, const struct post_study *s)
 
     /* post_info */
     char buf[64];
-    snprintf(buf, sizeof buf, "%.17g", s->smooth);
+    post_fmt_double(s->smooth, buf, sizeof buf); /* as given: 0.05, not 0.050000000000000003 */
     const char *info[][2] = {{"post_schema", "1"},
                              {"dfsph_post_version", dfsph_version},
                              {"smooth_window_s", buf},
@@ -306,7 +308,7 @@ static int write_all(sqlite3 *db, const struct post_study *s)
         bind_real(p, 4, b->band);
         bind_real(p, 5, b->band_rel);
         bind_text(p, 6, g->convergence);
-        bind_real(p, 7, g->order_p);
+        bind_real(p, 7, post_round(g->order_p, POST_SIG2));
         bind_real(p, 8, b->dx);
         bind_text(p, 9, source);
         rc = step_reset(p);
@@ -322,11 +324,11 @@ static int write_all(sqlite3 *db, const struct post_study *s)
         bind_text(p, 4, post_kind_name(c->kind));
         bind_text(p, 5, c->status);
         bind_real(p, 6, c->dx);
-        bind_real(p, 7, c->has_results ? m->t_end : NAN);
+        bind_real(p, 7, c->has_results ? post_round(m->t_end, POST_SIG4) : NAN);
         if (c->has_results)
             sqlite3_bind_int(p, 8, c->s.n);
         bind_text(p, 9, c->code_version);
-        bind_real(p, 10, c->wall_s);
+        bind_real(p, 10, post_round(c->wall_s, POST_SIG4));
         bind_text(p, 11, c->free_ref >= 0 ? s->c[c->free_ref].id : NULL);
         bind_text(p, 12, c->closed_ref >= 0 ? s->c[c->closed_ref].id : NULL);
         rc = step_reset(p);
@@ -384,7 +386,7 @@ static int write_all(sqlite3 *db, const struct post_study *s)
                 bind_text(p, 1, c->id);
                 bind_text(p, 2, jm[k].model);
                 bind_real(p, 3, jm[k].hj);
-                bind_real(p, 4, jm[k].hj / m->hmax);
+                bind_real(p, 4, post_round(jm[k].hj / m->hmax, POST_SIG4));
                 bind_real(p, 5, m->hmax);
                 bind_real(p, 6, m->umax);
                 bind_real(p, 7, m->fr);
@@ -427,7 +429,7 @@ static int write_all(sqlite3 *db, const struct post_study *s)
             bind_text(p, 3, f->scope);
             bind_real(p, 4, c->m.hc_over_hmax);
             bind_real(p, 5, c->m.cj);
-            bind_real(p, 6, f->ok ? f->a * pow(c->m.hc_over_hmax, f->b) : NAN);
+            bind_real(p, 6, post_fit_value(f, c->m.hc_over_hmax));
             rc = step_reset(p);
         }
     }

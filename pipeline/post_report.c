@@ -23,6 +23,24 @@ static void num(struct strbuf *b, double v, int digits)
         sb_printf(b, " - |");
 }
 
+/* a stored value (already rounded to its digits, post_round) into t, in the form the
+ * database and table2.md show it; "-" for NULL */
+static const char *fmt_val(double v, char *t, size_t n)
+{
+    if (isfinite(v))
+        post_fmt_double(v, t, n);
+    else
+        snprintf(t, n, "-");
+    return t;
+}
+
+/* the same as a table cell */
+static void val(struct strbuf *b, double v)
+{
+    char t[32];
+    sb_printf(b, " %s |", fmt_val(v, t, sizeof t));
+}
+
 /* one line of text: newlines of a multi-line field become "; " */
 static void one_line(struct strbuf *b, const char *s)
 {
@@ -110,12 +128,12 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
         else
             num(&b, c->hc_m, 3);
         num(&b, c->dx, 3);
-        num(&b, c->has_results ? c->m.t_end : NAN, 4);
+        val(&b, c->has_results ? post_round(c->m.t_end, POST_SIG4) : NAN); /* as in post_cases */
         if (c->has_results)
             sb_printf(&b, " %d |", c->s.n);
         else
             sb_printf(&b, " - |");
-        num(&b, c->wall_s, 4);
+        val(&b, post_round(c->wall_s, POST_SIG4));
         sb_printf(&b, " %d | %s |", c->attempts, c->code_version ? c->code_version : "-");
         one_line(&b, c->overrides);
         sb_printf(&b, "\n");
@@ -134,7 +152,11 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
     sb_printf(&b, "\n\"-\": NULL; every NULL has its reason in [Metrics left NULL](#metrics-left-null-and-why). "
                   "The same rows: `%s/table2.csv`, `table2.md`, and `SELECT * FROM table2` in the database. "
                   "h_max, u_max and Fr of a dam run are those of its approach flow, the free-flow run of the same "
-                  "slope; Hj energy and Hj momentum are the analytical predictions for the closed dam.\n\n",
+                  "slope; Hj energy and Hj momentum are the analytical predictions for the closed dam. Numbers to "
+                  "the digits they can mean, here as in the database: 4 significant digits (Cj and EB 4 decimals, "
+                  "RE 2; standard errors and bands 2 significant digits), since runs that differ only in round-off "
+                  "scatter by 0.04 %% (RE) to 2.4 %% (Qp) (docs/performance.md, acc_ensemble): a 5th digit is "
+                  "noise.\n\n",
               o->tables_dir);
 
     /* ---- uncertainty bands (only with a table gci: without, the report is as before) */
@@ -178,9 +200,10 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
             sb_printf(&b, "| %s | %s | %s |", g->metric, post_kind_name(g->kind), g->case_fine);
             num(&b, g->dx_fine, 4);
             sb_printf(&b, " %s |", g->convergence);
-            num(&b, g->order_p, 3);
+            val(&b, post_round(g->order_p, POST_SIG2)); /* as in table uncertainty */
+            char t[32];
             if (isfinite(g->gci_rel))
-                sb_printf(&b, " %.3g %% |", 100 * g->gci_rel);
+                sb_printf(&b, " %s %% |", fmt_val(post_round(100 * g->gci_rel, POST_SIG2), t, sizeof t));
             else
                 sb_printf(&b, " - |");
             num(&b, g->safety, 3);
@@ -200,8 +223,10 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
     int n_neg = 0;
     for (int i = 0; i < st->n; i++) {
         const struct post_case *c = &st->c[i];
-        if (c->kind == KIND_OPEN && isfinite(c->m.cj) && isfinite(c->m.hc_over_hmax) && !post_cj_fit_point(c, NAN))
-            sb_printf(&b, "%s%s (Cj = %.4g)", n_neg++ ? ", " : " Left out here: ", c->id, c->m.cj);
+        if (c->kind == KIND_OPEN && isfinite(c->m.cj) && isfinite(c->m.hc_over_hmax) && !post_cj_fit_point(c, NAN)) {
+            char t[32];
+            sb_printf(&b, "%s%s (Cj = %s)", n_neg++ ? ", " : " Left out here: ", c->id, fmt_val(c->m.cj, t, sizeof t));
+        }
     }
     if (n_neg)
         sb_printf(&b, " (%d point%s; the reason is also in metric_notes).\n\n", n_neg, n_neg == 1 ? "" : "s");
@@ -211,11 +236,11 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
     for (int k = 0; k < st->n_fits; k++) {
         const struct post_fit *f = &st->fits[k];
         sb_printf(&b, "| %s |", f->scope);
-        num(&b, f->a, 4);
-        num(&b, f->se_a, 2);
-        num(&b, f->b, 4);
-        num(&b, f->se_b, 2);
-        num(&b, f->r2, 4);
+        val(&b, f->a);
+        val(&b, f->se_a);
+        val(&b, f->b);
+        val(&b, f->se_b);
+        val(&b, f->r2);
         sb_printf(&b, " %d | %s |\n", f->n, f->note[0] ? f->note : "");
     }
 
@@ -231,14 +256,14 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
         n_closed++;
         sb_printf(&b, "| %s |", c->id);
         num(&b, c->theta_deg, 4);
-        num(&b, c->m.hmax, 4);
-        num(&b, c->m.umax, 4);
-        num(&b, c->m.fr, 3);
-        num(&b, c->m.hj, 4);
-        num(&b, c->m.hj_ffm, 4);
-        num(&b, c->m.hj_pm, 4);
-        num(&b, c->m.hj_mj, 4);
-        num(&b, c->m.hj_rb, 4);
+        val(&b, c->m.hmax);
+        val(&b, c->m.umax);
+        val(&b, c->m.fr);
+        val(&b, c->m.hj);
+        val(&b, c->m.hj_ffm);
+        val(&b, c->m.hj_pm);
+        val(&b, c->m.hj_mj);
+        val(&b, c->m.hj_rb);
         sb_printf(&b, "\n");
     }
     if (!n_closed)
@@ -301,9 +326,13 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
         if (!c->has_results)
             continue;
         const struct case_metrics *m = &c->m;
-        sb_printf(&b, "| %s | %.4g (%.3g s) | %.4g (%.3g s) | %.4g (%.3g s) | %.4g (%.3g s) | %.4g (%.3g s) | %.4g (%.3g s) |\n",
-                  c->id, m->h_raw_max, m->h_raw_tmax, m->h_max_s, m->h_tmax_s, m->u_raw_max, m->u_raw_tmax, m->u_max_s,
-                  m->u_tmax_s, m->q_raw_max, m->q_raw_tmax, m->q_max_s, m->q_tmax_s);
+        const double v[12] = {m->h_raw_max, m->h_raw_tmax, m->h_max_s, m->h_tmax_s, m->u_raw_max, m->u_raw_tmax,
+                              m->u_max_s,   m->u_tmax_s,   m->q_raw_max, m->q_raw_tmax, m->q_max_s, m->q_tmax_s};
+        char t[12][32];
+        for (int k = 0; k < 12; k++)
+            fmt_val(v[k], t[k], sizeof t[k]); /* as in table case_series */
+        sb_printf(&b, "| %s | %s (%s s) | %s (%s s) | %s (%s s) | %s (%s s) | %s (%s s) | %s (%s s) |\n", c->id, t[0], t[1],
+                  t[2], t[3], t[4], t[5], t[6], t[7], t[8], t[9], t[10], t[11]);
     }
     sb_printf(&b, "\n");
 

@@ -3,14 +3,15 @@
  * the database view table2 (so the files and the database always agree).
  *
  * CSV: one header line with the view's column names (SI units in the names), one
- * line per run; numbers in the shortest form that reads back to the same double;
- * NULL is an empty field. Markdown: the same rows with units in the headers, 4
- * significant digits, NULL shown as "-" (the reasons are in the report and in
- * metric_notes).
+ * line per run; numbers in the shortest form that reads back to the same double, i.e.
+ * as stored: rounded to their digits where they were made (post_util.c, post_round:
+ * 4 significant digits, Cj and EB to 4 decimals, RE to 2, bands to 2 significant
+ * digits); NULL is an empty field. Markdown: the same rows and numbers with units in
+ * the headers, NULL shown as "-" (the reasons are in the report and in metric_notes).
  *
  * With uncertainty bands (table uncertainty, post_db_table2_bands), the CSV gains a
  * column <metric>_band after the view's columns for each metric with a band, and
- * the markdown shows "value ± band" (the band to 2 significant digits) instead.
+ * the markdown shows "value ± band" instead.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -21,27 +22,27 @@
 
 static const struct {
     const char *col, *label;
-    int digits; /* significant digits of a number; 0: text */
+    int num; /* a number (right-aligned) */
 } md_columns[] = {
     {"run", "run", 0},
-    {"theta_deg", "θ (deg)", 6},
-    {"hc_m", "Hc (m)", 3},
+    {"theta_deg", "θ (deg)", 1},
+    {"hc_m", "Hc (m)", 1},
     {"kind", "kind", 0},
     {"status", "status", 0},
-    {"hmax_m", "h_max (m)", 4},
-    {"umax_m_s", "u_max (m/s)", 4},
-    {"fr", "Fr", 3},
-    {"hj_m", "Hj (m)", 4},
-    {"hj_ffm_m", "Hj energy (m)", 4},
-    {"hj_mj_m", "Hj momentum (m)", 4},
-    {"qp_m2_s", "Qp (m²/s)", 4},
-    {"qr_m2_s", "Qr (m²/s)", 3},
-    {"re_pct", "RE (%)", 4},
-    {"eb", "EB", 3},
-    {"cj", "Cj", 3},
-    {"cj_fit", "Cj fit", 3},
-    {"qpf_ratio", "Qp/Qpf", 3},
-    {"hc_over_hmax", "Hc/h_max", 3},
+    {"hmax_m", "h_max (m)", 1},
+    {"umax_m_s", "u_max (m/s)", 1},
+    {"fr", "Fr", 1},
+    {"hj_m", "Hj (m)", 1},
+    {"hj_ffm_m", "Hj energy (m)", 1},
+    {"hj_mj_m", "Hj momentum (m)", 1},
+    {"qp_m2_s", "Qp (m²/s)", 1},
+    {"qr_m2_s", "Qr (m²/s)", 1},
+    {"re_pct", "RE (%)", 1},
+    {"eb", "EB", 1},
+    {"cj", "Cj", 1},
+    {"cj_fit", "Cj fit", 1},
+    {"qpf_ratio", "Qp/Qpf", 1},
+    {"hc_over_hmax", "Hc/h_max", 1},
 };
 
 /* the column of the band of column j ("<name>_band"), or -1 */
@@ -91,7 +92,7 @@ void post_table_markdown(const struct table *t, struct strbuf *b)
         sb_printf(b, " %s |", lab[k] >= 0 ? md_columns[lab[k]].label : t->col[idx[k]]);
     sb_printf(b, "\n|");
     for (int k = 0; k < nc; k++)
-        sb_printf(b, "%s|", lab[k] >= 0 && md_columns[lab[k]].digits ? "---:" : "---");
+        sb_printf(b, "%s|", lab[k] >= 0 && md_columns[lab[k]].num ? "---:" : "---");
     sb_printf(b, "\n");
     for (int i = 0; i < t->nrow; i++) {
         sb_printf(b, "|");
@@ -99,12 +100,9 @@ void post_table_markdown(const struct table *t, struct strbuf *b)
             size_t c = (size_t)i * (size_t)t->ncol + (size_t)idx[k];
             const char *v = t->cell[c];
             const char *bv = bnd[k] >= 0 ? t->cell[(size_t)i * (size_t)t->ncol + (size_t)bnd[k]] : NULL;
+            /* numbers as stored: they carry their digits already (post_round) */
             if (!v)
                 sb_printf(b, " - |");
-            else if (t->is_num[c] && lab[k] >= 0 && md_columns[lab[k]].digits && bv)
-                sb_printf(b, " %.*g ± %.2g |", md_columns[lab[k]].digits, strtod(v, NULL), strtod(bv, NULL));
-            else if (t->is_num[c] && lab[k] >= 0 && md_columns[lab[k]].digits)
-                sb_printf(b, " %.*g |", md_columns[lab[k]].digits, strtod(v, NULL));
             else if (bv)
                 sb_printf(b, " %s ± %s |", v, bv);
             else

@@ -258,8 +258,10 @@ void post_unc_compute(struct post_study *st)
             b->gci_idx = gi;
             b->metric = post_metric_names[k];
             b->value = v;
-            b->band_rel = rel;
-            b->band = rel * fabs(v);
+            /* error estimates: 2 significant digits (post_round); the band from the
+             * unrounded band_rel, so that it is rounded once */
+            b->band_rel = post_round(rel, POST_SIG2);
+            b->band = post_round(rel * fabs(v), POST_SIG2);
             b->dx = c->dx;
         }
     }

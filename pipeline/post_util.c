@@ -78,6 +78,59 @@ void post_fmt_double(double v, char *buf, size_t n)
     }
 }
 
+/*
+ * The digits kept. Every value dfsph-post computes is rounded where it is made
+ * (post_compute.c, post_uncertainty.c, post_db.c), and stored and printed as rounded:
+ * the tables metrics, case_series, fits, fit_values, jump_models, uncertainty and
+ * post_cases, table2.csv, table2.md and report.md show the same number. A value made
+ * from stored ones (Fr from h_max and u_max, Cj from Hj and Hj0, Qp/Qpf, a band from
+ * its value) is computed from them as stored, so that it can be recomputed from the
+ * database to the digit.
+ *   POST_SIG4  4 significant digits: lengths, speeds, discharges, energies, times, Fr,
+ *              Qp/Qpf, Hc/h_max, the fit's a and b, wall times. Why: runs that differ
+ *              only in round-off (configs/studies/acc_ensemble.cfg: 8 RK4 members of I25-H2 at
+ *              dx = 5 mm, docs/performance.md) scatter by 1.3 % in Hj, 2.4 % in Qp,
+ *              0.12 % in EB and 0.04 % in RE (0.04 points of 95.7 %). A 4th significant
+ *              digit (1e-4 to 1e-3 of the value) still shows the smallest of them; a 5th
+ *              (1e-5 to 1e-4) is below all of them: noise.
+ *   POST_DEC4  4 decimal places: Cj = 1 - Hj/Hj0, EB = 1 - I_dam/I_free, R^2 =
+ *              1 - SSR/SST. One minus a ratio carries the ratio's absolute resolution
+ *              (4 significant digits of a ratio in [0.1, 1) are its 4 decimals), not
+ *              significant digits of its own: Cj = -0.02216 would show 1e-5, far below
+ *              the ~1 % scatter of the Hj behind it.
+ *   POST_DEC2  2 decimal places: RE (%), i.e. the fraction m_up/m_tot to 4 decimals,
+ *              as POST_DEC4.
+ *   POST_SIG2  2 significant digits: standard errors of the fit, uncertainty bands and
+ *              observed orders: estimates of an error, themselves uncertain by tens of
+ *              per cent (from n - 2 degrees of freedom, from three grid levels).
+ * Inputs are kept as configured (theta, Hc, dx; the smoothing window is printed in
+ * its shortest form, post_fmt_double).
+ */
+double post_round(double v, enum post_digits d)
+{
+    if (!isfinite(v))
+        return v;
+    if ((d == POST_DEC4 || d == POST_DEC2) && !(fabs(v) < 1e15))
+        return v; /* no decimals left to round */
+    char buf[64];
+    switch (d) {
+    case POST_SIG4: snprintf(buf, sizeof buf, "%.3e", v); break;
+    case POST_SIG2: snprintf(buf, sizeof buf, "%.1e", v); break;
+    case POST_DEC4: snprintf(buf, sizeof buf, "%.4f", v); break;
+    default: snprintf(buf, sizeof buf, "%.2f", v); break;
+    }
+    return strtod(buf, NULL) + 0.0; /* + 0.0: -0 (a small negative rounded) reads 0 */
+}
+
+enum post_digits post_metric_digits(const char *metric)
+{
+    if (strcmp(metric, "re_pct") == 0)
+        return POST_DEC2;
+    if (strcmp(metric, "cj") == 0 || strcmp(metric, "cj_fit") == 0 || strcmp(metric, "eb") == 0)
+        return POST_DEC4;
+    return POST_SIG4;
+}
+
 int post_mkdir_p(const char *path)
 {
     char tmp[4096];

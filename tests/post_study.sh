@@ -159,27 +159,52 @@ study() {
     expect "closed dam: RE" "$(q "SELECT re_pct FROM metrics WHERE case_id = 'I25-H0'")" 100.0
     expect "closed dam: Cj, Hc/h_max" "$(q "SELECT cj || ' ' || hc_over_hmax FROM metrics WHERE case_id = 'I25-H0'")" \
         "0.0 0.0"
-    # the stored numbers agree with their definitions (recomputed here in awk)
+    # the stored numbers agree with their definitions (recomputed here in awk from the
+    # stored inputs, and rounded as dfsph-post rounds them: post_round, 4 significant
+    # digits; Cj to 4 decimals)
     local h u th hj hj0 x
     read -r h u th <<<"$(q "SELECT hmax_m, umax_m_s, theta_deg FROM metrics JOIN post_cases USING (case_id)
                            WHERE case_id = 'I25-H0'" | tr '|' ' ')"
     near "closed dam: Fr = u/sqrt(g h cos theta)" "$(q "SELECT fr FROM metrics WHERE case_id = 'I25-H0'")" \
-        "$(awk -v h="$h" -v u="$u" -v t="$th" 'BEGIN { printf "%.12g", u / sqrt(9.81 * h * cos(t * 3.14159265358979 / 180)) }')" 1e-9
+        "$(awk -v h="$h" -v u="$u" -v t="$th" 'BEGIN { printf "%.4g", u / sqrt(9.81 * h * cos(t * 3.14159265358979 / 180)) }')" 1e-12
     near "closed dam: Hj energy = h + u^2/(2 g cos theta)" "$(q "SELECT hj_ffm_m FROM metrics WHERE case_id = 'I25-H0'")" \
-        "$(awk -v h="$h" -v u="$u" -v t="$th" 'BEGIN { printf "%.12g", h + u * u / (2 * 9.81 * cos(t * 3.14159265358979 / 180)) }')" 1e-9
+        "$(awk -v h="$h" -v u="$u" -v t="$th" 'BEGIN { printf "%.4g", h + u * u / (2 * 9.81 * cos(t * 3.14159265358979 / 180)) }')" 1e-12
     near "closed dam: Hj momentum = h (sqrt(1 + 8 Fr^2) - 1)/2" "$(q "SELECT hj_mj_m FROM metrics WHERE case_id = 'I25-H0'")" \
         "$(awk -v h="$h" -v u="$u" -v t="$th" 'BEGIN { f2 = u * u / (9.81 * h * cos(t * 3.14159265358979 / 180));
-            printf "%.12g", h * (sqrt(1 + 8 * f2) - 1) / 2 }')" 1e-9
+            printf "%.4g", h * (sqrt(1 + 8 * f2) - 1) / 2 }')" 1e-12
     read -r hj hj0 x <<<"$(q "SELECT m.hj_m, z.hj_m, m.hc_over_hmax FROM metrics m, metrics z
                              WHERE m.case_id = 'I25-H2' AND z.case_id = 'I25-H0'" | tr '|' ' ')"
     near "open dam: Cj = 1 - Hj/Hj0" "$(q "SELECT cj FROM metrics WHERE case_id = 'I25-H2'")" \
-        "$(awk -v a="$hj" -v b="$hj0" 'BEGIN { printf "%.15g", 1 - a / b }')" 1e-12
-    near "open dam: Hc/h_max" "$x" "$(awk -v h="$h" 'BEGIN { printf "%.15g", 0.02 / h }')" 1e-12
+        "$(awk -v a="$hj" -v b="$hj0" 'BEGIN { printf "%.4f", 1 - a / b }')" 1e-12
+    near "open dam: Hc/h_max" "$x" "$(awk -v h="$h" 'BEGIN { printf "%.4g", 0.02 / h }')" 1e-12
+    # the digits (post_round): every stored number to its digits, the settings as given
+    expect "post_info: smooth_window_s as given" "$(q "SELECT value FROM post_info WHERE key = 'smooth_window_s'")" 0.05
+    local bad="" digits
+    for col in hmax_m umax_m_s fr hj_m hj_ffm_m hj_mj_m qp_m2_s qpf_ratio qr_m2_s hc_over_hmax re_pct eb cj; do
+        case $col in re_pct) digits='%.2f' ;; eb | cj) digits='%.4f' ;; *) digits='%.4g' ;; esac
+        bad="$bad$(q "SELECT case_id, $col FROM metrics WHERE $col IS NOT NULL" |
+            awk -F'|' -v c=$col -v d="$digits" '{ v = $2 + 0; if (sprintf(d, v) + 0 != v) printf " %s/%s=%s", $1, c, $2 }')"
+    done
+    bad="$bad$(q "SELECT case_id || '|' || series || '|' || raw_max || '|' || raw_t_max || '|' || smooth_max || '|' ||
+                      smooth_t_max FROM case_series UNION ALL SELECT case_id || '|' || model || '|' || hj_m || '|' ||
+                      hj_over_h FROM jump_models UNION ALL SELECT scope || '|fit|' || a || '|' || b FROM fits
+                      WHERE a IS NOT NULL UNION ALL SELECT case_id || '|t_end_s|' || t_end_s FROM post_cases
+                      WHERE t_end_s IS NOT NULL" |
+        awk -F'|' '{ for (i = 3; i <= NF; i++) { v = $i + 0; if (sprintf("%.4g", v) + 0 != v) printf " %s/%s=%s", $1, $2, $i } }')"
+    expect "stored numbers: metrics, case_series, jump_models, fits, post_cases to their digits" "${bad:-all}" all
+    # (report.md: its tables of numbers, Table 2 to the closed dams and the raw maxima; the
+    # runs' table holds code versions)
+    expect "table2.csv, table2.md and report.md: no number with 5 or more digits after its first" \
+        "$({ grep -hE '^(I|\| I)' "$S/results/tiny/table2.csv" "$S/results/tiny/table2.md"
+             awk '/^## (Table 2|Raw and smoothed)/ { p = 1 } /^## (Figures|How the metrics)/ { p = 0 } p && /^\| /' \
+                 "$S/reports/tiny/report.md"; } | grep -cE '[1-9][0-9]{4,}')" 0
     local re
     re=$(q "SELECT re_pct FROM metrics WHERE case_id = 'I25-H2'")
     if awk -v r="$re" 'BEGIN { exit !(r > 0 && r < 100) }'; then pass "open dam: 0 < RE = $re < 100"; else flunk "open dam: RE = $re"; fi
     expect "fit over two open dams: n, exact" "$(q "SELECT n || ' ' || round(r2, 9) FROM fits WHERE scope = 'all'")" "2 1.0"
     expect "fit: points" "$(q "SELECT count(*) FROM fit_values WHERE scope = 'all'")" 2
+    expect "exact fit: Cj fit = Cj at both points (from the unrounded a, b)" \
+        "$(q "SELECT count(*) FROM table2 WHERE kind = 'open' AND cj_fit = cj")" 2
     expect "jump models of the closed dam" "$(q "SELECT group_concat(model) FROM jump_models WHERE case_id = 'I25-H0'")" \
         "energy_finite_mass,energy_point_mass,momentum_jump,reflected_bore"
     expect "Qr note (run shorter than 5 s)" "$(q "SELECT note FROM metric_notes WHERE case_id = 'I25' AND metric = 'qr_m2_s'")" \

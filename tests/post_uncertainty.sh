@@ -12,6 +12,8 @@
 # bands that this script computes again in awk:
 #   band_rel = gci_fine_rel (dx/dx_fine)^min(p, 2) (monotone, p set), gci_fine_rel otherwise
 #   band     = band_rel |value|
+# both stored to 2 significant digits (pipeline/post_util.c, post_round), the band
+# rounded from the unrounded band_rel.
 # It checks the table uncertainty, "value ± band" in table2.md, the columns
 # <metric>_band of table2.csv, the report's paragraph, the default database
 # (ROOT/results/conv_flume.db), bad databases (exit 2, nothing written), and that
@@ -128,7 +130,8 @@ awk -v dxf=$DXF -v dxs="$DX_OF" -v rows="$GCI_ROWS" '
     NF == 3 && $3 != "-" { k = kind[$1]; if (!has[$2, k] || GG[$2, k] == "-") next
         rel = GG[$2, k]
         if (C[$2, k] == "monotone" && P[$2, k] != "-") { p = P[$2, k] + 0; if (p > 2) p = 2; rel = rel * (DX[$1] / dxf) ^ p }
-        v = $3 + 0; printf "%s %s %.17g %.17g %.17g\n", $1, $2, v, rel * (v < 0 ? -v : v), rel }' \
+        v = $3 + 0; printf "%s %s %.17g %.17g %.17g\n", $1, $2, v, sprintf("%.1e", rel * (v < 0 ? -v : v)) + 0,
+                           sprintf("%.1e", rel) + 0 }' \
     <<<"$vals" >"$S/expected"
 sqlite3 -separator ' ' "$DB" "SELECT case_id, metric, printf('%.17g', value), printf('%.17g', band),
     printf('%.17g', band_rel), dx_case_m, convergence, COALESCE(order_p, '-') FROM uncertainty ORDER BY rowid" \
@@ -158,12 +161,11 @@ expect "no band for the pending case" "$(q "SELECT count(*) FROM uncertainty WHE
 grep -q "; $NB uncertainty bands from $G (table gci)" "$S/post1.err"
 expect "summary: $NB bands and their database" $? 0
 
-# table2.md: "value ± band", the value to its column's digits, the band to 2
+# table2.md: "value ± band", both as stored (value to 4 significant digits or 4
+# decimals, band to 2 significant digits: %.6g prints them in full)
 nmd=0
 while read -r id m v b rel; do
-    d=4
-    case $m in fr | eb | cj) d=3 ;; esac
-    want=$(awk -v v="$v" -v b="$b" -v d=$d 'BEGIN { printf "%.*g ± %.2g", d, v, b }')
+    want=$(awk -v v="$v" -v b="$b" 'BEGIN { printf "%.6g ± %.6g", v, b }')
     if grep "^| $id |" "$S/results/unc/table2.md" | grep -qF "| $want |"; then nmd=$((nmd + 1))
     else flunk "table2.md: $id $m should show '$want'"; grep "^| $id |" "$S/results/unc/table2.md"; fi
 done <"$S/expected"

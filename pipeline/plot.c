@@ -219,6 +219,37 @@ static void case_label(const struct post_case *c, char *buf, size_t n)
         snprintf(buf, n, "%s Hc = %g cm", c->id, 100 * c->hc_m);
 }
 
+/* "section II at x = 1.05–1.07 m": the depth section (depth = 1) or the discharge
+ * section of the runs with results (of slope theta; NAN: all), from their configs
+ * (post_case.section_*_x0/x1), for the figures that plot what is measured there;
+ * where the runs differ, the first run's, saying so */
+static void section_where(const struct post_study *st, double theta, int depth, char *buf, size_t n)
+{
+    const struct post_case *c0 = NULL;
+    int differ = 0;
+    for (int i = 0; i < st->n; i++) {
+        const struct post_case *c = &st->c[i];
+        if (!c->has_results || (isfinite(theta) && fabs(c->theta_deg - theta) > 1e-9))
+            continue;
+        if (!c0)
+            c0 = c;
+        else if (depth ? strcmp(c->depth_section, c0->depth_section) != 0 ||
+                             fabs(c->section_depth_x0 - c0->section_depth_x0) > 1e-9 ||
+                             fabs(c->section_depth_x1 - c0->section_depth_x1) > 1e-9
+                       : strcmp(c->discharge_section, c0->discharge_section) != 0 ||
+                             fabs(c->section_q_x0 - c0->section_q_x0) > 1e-9 ||
+                             fabs(c->section_q_x1 - c0->section_q_x1) > 1e-9)
+            differ = 1;
+    }
+    if (!c0) {
+        snprintf(buf, n, "the %s section", depth ? "depth" : "discharge");
+        return;
+    }
+    snprintf(buf, n, "section %s at x = %g–%g m%s%s%s", depth ? c0->depth_section : c0->discharge_section,
+             depth ? c0->section_depth_x0 : c0->section_q_x0, depth ? c0->section_depth_x1 : c0->section_q_x1,
+             differ ? " (run " : "", differ ? c0->id : "", differ ? "; other runs differ)" : "");
+}
+
 /* ---------------------------------------------------------------- time series */
 
 static void fig_series(struct plot_ctx *x, double theta, int which)
@@ -248,10 +279,12 @@ static void fig_series(struct plot_ctx *x, double theta, int which)
         return;
     }
     struct strbuf data = {0}, body = {0};
-    sb_printf(&body, "set title \"%s(t) at section %s, θ = %g°  (smoothed over %g s)\"\n", which ? "E_k" : "Q",
-              c0->discharge_section, theta, st->smooth);
-    sb_printf(&body, "set xlabel 't (s)'\nset ylabel '%s'\nset key top right\nset grid\n",
-              which ? "E_k (J/m)" : "Q (m^2/s)");
+    char where[160];
+    section_where(st, theta, 0, where, sizeof where);
+    sb_printf(&body, "set title \"%s(t): %s %s, θ = %g°  (smoothed over %g s)\"\n", which ? "E_k" : "Q",
+              which ? "kinetic energy in" : "unit discharge through", where, theta, st->smooth);
+    sb_printf(&body, "set xlabel 't (s)'\nset ylabel '%s section %s (%s)'\nset key top right\nset grid\n",
+              which ? "E_k in" : "Q through", c0->discharge_section, which ? "J/m" : "m^2/s");
     sb_printf(&body, "plot");
     for (int k = 0; k < n; k++) {
         const struct post_case *c = &st->c[idx[k]];
@@ -300,14 +333,17 @@ static void fig_vs_x(struct plot_ctx *x, int which)
         const char *name, *ylabel, *title, *caption;
     } spec[] = {
         {"cj_vs_hc_hmax", "C_j = 1 - H_j/H_{j0}", "Jump-height reduction C_j and its power-law fit",
-         "Cj = 1 - Hj/Hj0 against Hc/h_max, with the power-law fit Cj = a (Hc/h_max)^b over the open dams"},
+         "Cj = 1 - Hj/Hj0 (Hj the jump height behind the open dam, Hj0 behind the closed dam of the same slope) "
+         "against Hc/h_max, with the power-law fit Cj = a (Hc/h_max)^b over the open dams with Cj >= 0"},
         {"qp_ratio_vs_hc_hmax", "Q_p / Q_{pf}", "Peak discharge relative to the free flow",
          "Qp/Qpf (peak discharge over that of the free flow) against Hc/h_max"},
         {"qr_vs_hc_hmax", "Q_r (m^2/s)", "Residual discharge at the end of the run",
          "Qr (residual discharge at the end of the run, trailing mean) against Hc/h_max"},
         {"re_vs_hc_hmax", "RE (%)", "Retention efficiency at the end of the run",
          "RE (retention efficiency at the end of the run) against Hc/h_max"},
-        {"eb_vs_hc_hmax", "EB", "Energy-breaking efficiency", "EB (energy-breaking efficiency) against Hc/h_max"},
+        {"eb_vs_hc_hmax", "EB = 1 - ∫E_k^{dam} dt / ∫E_k^{free} dt", "Energy-breaking efficiency EB",
+         "EB (energy-breaking efficiency) = 1 - ∫Ek,dam dt / ∫Ek,free dt, Ek the kinetic energy in the discharge "
+         "section, over the common span of the dam run and the free flow of its slope, against Hc/h_max"},
     };
     const struct post_study *st = x->st;
     struct strbuf data = {0}, body = {0};
@@ -367,7 +403,22 @@ static void fig_vs_x(struct plot_ctx *x, int which)
         }
         sb_printf(&body, "set samples 400\nset xrange [0:*]\n");
     }
-    sb_printf(&body, "set title \"%s\"\n", spec[which].title);
+    /* Cj and EB are the study's own quantities: the figure says what they are */
+    char where[160];
+    if (which == 0) {
+        section_where(st, NAN, 1, where, sizeof where);
+        sb_printf(&body, "set title \"%s\\nC_j = 1 - H_j/H_{j0}: H_j the jump height (highest smoothed depth at %s) "
+                         "behind the open dam,\\nH_{j0} behind the closed dam of the same slope; C_j < 0 (a raised "
+                         "jump) is left out of the fit\"\n",
+                  spec[which].title, where);
+    } else if (which == 4) {
+        section_where(st, NAN, 0, where, sizeof where);
+        sb_printf(&body, "set title \"%s\\nEB = 1 - ∫E_k^{dam} dt / ∫E_k^{free} dt: E_k the kinetic energy in %s,"
+                         "\\nintegrated over the common span of the dam run and the free flow of its slope\"\n",
+                  spec[which].title, where);
+    } else {
+        sb_printf(&body, "set title \"%s\"\n", spec[which].title);
+    }
     if (points == 0) {
         figure_skip(x, spec[which].name, spec[which].caption, "no dam run has this metric and Hc/h_max");
     } else {

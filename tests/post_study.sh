@@ -235,6 +235,14 @@ study() {
         fi
     done
     expect "figures present and non-empty (PNG and SVG)" $nfig 14
+    # the figures say what Cj and EB are, and where section II is (x from the configs: GEOM)
+    local G=$S/reports/tiny/gp
+    grep -q '^set title ".*\\nC_j = 1 - H_j/H_{j0}: H_j the jump height .* section I at x = 0.98–1.01 m' "$G/cj_vs_hc_hmax.gp" &&
+        grep -q '^set title ".*\\nEB = 1 - ∫E_k^{dam} dt / ∫E_k^{free} dt: E_k the kinetic energy in section II at x = 1.05–1.07 m' \
+            "$G/eb_vs_hc_hmax.gp" && grep -q "^set ylabel 'EB = 1 - ∫E_k" "$G/eb_vs_hc_hmax.gp" &&
+        grep -q '^set title "Q(t): unit discharge through section II at x = 1.05–1.07 m, θ = 25°' "$G/q_t_theta25.gp" &&
+        grep -q "^set ylabel 'Q through section II (m^2/s)'" "$G/q_t_theta25.gp"
+    expect "figures: Cj and EB defined on theirs, section II and its x on Q(t)" $? 0
     grep -q "### q_t_theta35" "$S/reports/tiny/report.md" && grep -q "Not drawn: no run of this slope has results" \
         "$S/reports/tiny/report.md"
     expect "report: the figure of the slope without results is listed as not drawn" $? 0

@@ -339,6 +339,22 @@ static void compute_case(struct post_study *st, int i)
         }
     }
     round_metrics(m);
+
+    /* ---- an outlet too few particles high to be resolved (POST_OUTLET_HC_DX_SHOWN) */
+    const double hc_dx = c->hc_m / c->dx;
+    /* 1e-9: the convergence study's own dx (0.00444...) gives 4.5 to round-off */
+    if (c->kind == KIND_OPEN && c->dx > 0 && hc_dx <= POST_OUTLET_HC_DX_SHOWN * (1 + 1e-9)) {
+        c->outlet_unresolved = 1;
+        static const char *const outlet_metrics[] = {"qp_m2_s", "qr_m2_s", "qpf_ratio", "re_pct", "eb", "cj"};
+        for (size_t k = 0; k < sizeof outlet_metrics / sizeof outlet_metrics[0]; k++)
+            if (isfinite(post_metric_by_name(m, outlet_metrics[k])))
+                post_note_append(st, id, outlet_metrics[k],
+                                 "unresolved outlet: Hc/dx = %.3g (Hc = %g m, dx = %g m), at most %g, the finest "
+                                 "outlet measured (2 cm at dx = 4.44 mm, configs/studies/conv_flume.cfg), whose "
+                                 "outlet metrics did not converge (Qp: GCI 245 %%, no observed order; "
+                                 "docs/validation.md, Flume convergence)",
+                                 hc_dx, c->hc_m, c->dx, POST_OUTLET_HC_DX_SHOWN);
+    }
 }
 
 static int cmp_double(const void *a, const void *b)

@@ -159,8 +159,49 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
                   "noise.\n\n",
               o->tables_dir);
 
-    /* ---- uncertainty bands (only with a table gci: without, the report is as before) */
+    /* ---- what the table cannot vouch for: no bands; outlets too few particles high */
     const struct post_unc *u = &st->unc;
+    if (!u->path)
+        /* the reason (no conv_flume.db, --uncertainty none, an unusable one) is on the
+         * summary line, not here: --uncertainty none must write what a run without a
+         * convergence study writes (README) */
+        sb_printf(&b, "**No uncertainty bands.** This run had no convergence study to take them from (no "
+                      "`--uncertainty` database, or none usable: dfsph-post's summary line says which), so nothing in "
+                      "Table 2 says how far a value is from the one a finer resolution would give. What is known: runs "
+                      "that differ only in round-off scatter by up to 2.4 %% (Qp; docs/performance.md, acc_ensemble), "
+                      "and the flume convergence study found the outlet metrics not converged at its finest dx, "
+                      "4.44 mm (docs/validation.md, Flume convergence). `--uncertainty results/conv_flume.db` (written "
+                      "by `make validate-flume`) prints the bands of that study.\n\n");
+    int n_open = 0, n_unres = 0;
+    for (int i = 0; i < st->n; i++) {
+        n_open += st->c[i].kind == KIND_OPEN && st->c[i].has_results;
+        n_unres += st->c[i].outlet_unresolved && st->c[i].has_results;
+    }
+    if (n_unres) {
+        sb_printf(&b, "**Outlets not resolved.** %d of the %d open dams with results have an outlet at most %g "
+                      "particle spacings high (Hc/dx ≤ %g):",
+                  n_unres, n_open, POST_OUTLET_HC_DX_SHOWN, POST_OUTLET_HC_DX_SHOWN);
+        int k = 0;
+        for (int i = 0; i < st->n; i++) {
+            const struct post_case *c = &st->c[i];
+            if (c->outlet_unresolved && c->has_results)
+                sb_printf(&b, "%s %s (Hc/dx = %.3g)", k++ ? "," : "", c->id, c->hc_m / c->dx);
+        }
+        sb_printf(&b, ". The finest outlet the project has measured, 2 cm at dx = 4.44 mm (Hc/dx = 4.5, the flume "
+                      "convergence study configs/studies/conv_flume.cfg; docs/validation.md), did not converge: Qp "
+                      "diverged with a GCI of 245 %%, RE 64 %%, EB 26 %%. So this report does not vouch for their Qp, "
+                      "Qr, Qp/Qpf, RE, EB and Cj (each flagged in metric_notes), nor for the Cj fits built on them. "
+                      "Closed dams and free flows are not flagged (no outlet); an outlet above Hc/dx = %g is not "
+                      "flagged either, though none that high has been measured.\n\n",
+                  POST_OUTLET_HC_DX_SHOWN);
+    } else if (n_open) {
+        sb_printf(&b, "**Outlets.** Every open dam with results has an outlet above %g particle spacings (Hc/dx > %g), "
+                      "the finest outlet the project has measured and found not converged (2 cm at dx = 4.44 mm; "
+                      "docs/validation.md, Flume convergence): none is flagged, none has been shown resolved either.\n\n",
+                  POST_OUTLET_HC_DX_SHOWN, POST_OUTLET_HC_DX_SHOWN);
+    }
+
+    /* ---- uncertainty bands (only with a table gci) */
     if (u->path) {
         sb_printf(&b, "**Numerical uncertainty (±).** %d values of Table 2 carry a band, from the table `gci` of "
                       "`%s` (scripts/validate_flume.sh: the convergence study configs/studies/conv_flume.cfg at three "

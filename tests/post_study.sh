@@ -11,10 +11,13 @@
 # I25-H4 (open, Hc = 2 and 4 cm, >= 2 dx), I25-H3 (pending: never run), I35 (failed)
 # and I35-H0 (pending). The database is built as dfsph-sweep builds it
 # (tests/post_fixture.sh); dfsph-post does not know the difference.
-# One more run, I25-H0e, the closed dam stopped at 0.34 s while its depth still rises,
-# makes a second study (neg) of I25, I25-H0e, I25-H2 and I25-H4: its Hj0 lies between
-# the two open dams' Hj (at 0.34 s the closed dam's section I reads 0.11 m, the open
-# dams end at 0.15 and 0.05 m), so I25-H2 has Cj < 0, which the fit must leave out.
+# Both open dams have outlets of 2 and 4 particle spacings (Hc/dx <= 4.5): their outlet
+# metrics must be flagged as unresolved (POST_OUTLET_HC_DX_SHOWN).
+# Two more runs to 0.34 s make a second study (neg) of I25, I25-H0e, I25-H2, I25-H4 and
+# I25-H6: I25-H0e, the closed dam stopped while its depth still rises, has its Hj0
+# between the open dams' Hj (at 0.34 s its section I reads 0.11 m, I25-H2 ends at
+# 0.15 m, I25-H4 at 0.05 m), so I25-H2 has Cj < 0, which the fit must leave out;
+# I25-H6 (Hc = 6 cm, Hc/dx = 6) is an outlet that must not be flagged.
 set -u
 BIN=$1
 OUT=$2
@@ -81,6 +84,7 @@ study() {
     case_files "$S" I35 35 solids.barrier.enabled=false || return 1
     case_files "$S" I35-H0 35 solids.barrier.y0=0 || return 1
     case_files "$S" I25-H0e 25 solids.barrier.y0=0 time.end=0.34 || return 1
+    case_files "$S" I25-H6 25 solids.barrier.y0=0.06 time.end=0.34 || return 1
 
     local t0=$SECONDS rc1 rc2
     run_case "$S" I25 & local p1=$!
@@ -90,10 +94,12 @@ study() {
     run_case "$S" I25-H2 & p1=$!
     run_case "$S" I25-H4 & p2=$!
     run_case "$S" I25-H0e & local p3=$!
+    run_case "$S" I25-H6 & local p4=$!
     wait $p1; rc1=$((rc1 | $?))
     wait $p2; rc2=$((rc2 | $?))
     wait $p3; rc1=$((rc1 | $?))
-    echo "  4 runs of 0.40 s and one of 0.34 s at dx = 0.01 m: $((SECONDS - t0)) s"
+    wait $p4; rc2=$((rc2 | $?))
+    echo "  4 runs of 0.40 s and two of 0.34 s at dx = 0.01 m: $((SECONDS - t0)) s"
     [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] || { echo "  the solver failed  FAIL"; return 1; }
 
     post_db_create "$DB" tiny
@@ -220,6 +226,23 @@ study() {
         expect "$c: Hj's note gives the fill at the time and depth of Hj, not flagged" \
             "$(grep -c "^at the maximum (t = $tmax s) section I held [0-9.]* particles on average, [0-9]* % of a column $hj m deep and 0.02 m wide$" <<<"$note")" 1
     done
+    # outlets of 2 and 4 spacings: the outlet metrics flagged, nothing else
+    for c in I25-H2 I25-H4; do
+        expect "$c (Hc/dx = ${c#I25-H}): the outlet metrics flagged as unresolved" \
+            "$(q "SELECT group_concat(metric) FROM (SELECT metric FROM metric_notes WHERE case_id = '$c' AND
+                  note LIKE '%unresolved outlet: Hc/dx = ${c#I25-H} (Hc = % m, dx = 0.01 m), at most 4.5,%' ORDER BY 1)")" \
+            "cj,eb,qp_m2_s,qpf_ratio,qr_m2_s,re_pct"
+    done
+    expect "closed dam and free flow: nothing flagged as an unresolved outlet" \
+        "$(q "SELECT count(*) FROM metric_notes WHERE case_id IN ('I25', 'I25-H0') AND note LIKE '%unresolved outlet%'")" 0
+    grep -q "^\*\*Outlets not resolved.\*\* 2 of the 2 open dams with results have an outlet at most 4.5 particle spacings high (Hc/dx ≤ 4.5): I25-H2 (Hc/dx = 2), I25-H4 (Hc/dx = 4)\. .*does not vouch for their Qp, Qr, Qp/Qpf, RE, EB and Cj" \
+        "$S/reports/tiny/report.md"
+    expect "report.md: the unresolved outlets named, and the metrics it does not vouch for" $? 0
+    grep -q "^\*\*No uncertainty bands.\*\* " "$S/reports/tiny/report.md"
+    expect "report.md: says it has no uncertainty bands" $? 0
+    expect "report.md: both right after Table 2" \
+        "$(awk '/^## Table 2/ { t = 1 } /^## Cj = a/ { t = 0 } t && /^\*\*(No uncertainty bands|Outlets not resolved)/' \
+            "$S/reports/tiny/report.md" | wc -l)" 2
     expect "wall time from timing.txt when cases.wall_s is NULL" \
         "$(q "SELECT wall_s IS NOT NULL FROM post_cases WHERE case_id = 'I25-H0'")" 1
 
@@ -297,6 +320,7 @@ study() {
     post_db_add_case "$DBN" I25-H0e 25 0 closed done $R/I25-H0e "$S/cfg/I25-H0e.ov" "$S/cfg/I25-H0e.cfg" NULL
     post_db_add_case "$DBN" I25-H2 25 0.02 open done $R/I25-H2 "$S/cfg/I25-H2.ov" "$S/cfg/I25-H2.cfg" NULL
     post_db_add_case "$DBN" I25-H4 25 0.04 open done $R/I25-H4 "$S/cfg/I25-H4.ov" "$S/cfg/I25-H4.cfg" NULL
+    post_db_add_case "$DBN" I25-H6 25 0.06 open done $R/I25-H6 "$S/cfg/I25-H6.ov" "$S/cfg/I25-H6.cfg" NULL
     "$POST" "$DBN" --no-figures --quiet --uncertainty none 2>"$S/postn.err"
     expect "neg: dfsph-post exit status" $? 0
     qn() { sqlite3 "$DBN" "$1"; }
@@ -310,16 +334,24 @@ study() {
     expect "neg: I25-H4's Cj has no such note" \
         "$(qn "SELECT count(*) FROM metric_notes WHERE case_id = 'I25-H4' AND metric = 'cj' AND note LIKE '%< 0%'")" 0
     expect "neg: the fit's points (all slopes, theta = 25)" \
-        "$(qn "SELECT group_concat(case_id || '/' || scope) FROM fit_values")" "I25-H4/all,I25-H4/theta=25"
-    expect "neg: fit n (one point left: no fit)" "$(qn "SELECT n || ' ' || quote(a) FROM fits WHERE scope = 'all'")" \
-        "1 NULL"
+        "$(qn "SELECT group_concat(case_id || '/' || scope) FROM (SELECT case_id, scope FROM fit_values ORDER BY 1, 2)")" \
+        "I25-H4/all,I25-H4/theta=25,I25-H6/all,I25-H6/theta=25"
+    expect "neg: fit over the other two" "$(qn "SELECT n || ' ' || (a IS NOT NULL) FROM fits WHERE scope = 'all'")" "2 1"
     local fnote
     fnote=$(qn "SELECT note FROM fits WHERE scope = 'all'")
     echo "    fit note: $fnote"
     expect "neg: the fit's note counts and names the point left out" \
-        "$(grep -c "; 1 left out with Cj < 0, .*: I25-H2 (Cj = -[0-9.]*)$" <<<"$fnote")" 1
+        "$(grep -c "^1 left out with Cj < 0, .*: I25-H2 (Cj = -[0-9.]*); n = 2" <<<"$fnote")" 1
     expect "neg: report.md names it in the fit section" \
         "$(grep -c "Left out here: I25-H2 (Cj = -[0-9.]*) (1 point" "$S/reports/neg/report.md")" 1
+    # an outlet of 6 spacings is not flagged
+    expect "neg: I25-H6 (Hc/dx = 6): its outlet metrics have values, none flagged as unresolved" \
+        "$(qn "SELECT (qp_m2_s IS NOT NULL) + (qr_m2_s IS NOT NULL) + (qpf_ratio IS NOT NULL) + (re_pct IS NOT NULL) +
+                      (eb IS NOT NULL) + (cj IS NOT NULL) FROM metrics WHERE case_id = 'I25-H6'") $(qn "SELECT count(*)
+               FROM metric_notes WHERE case_id = 'I25-H6' AND note LIKE '%unresolved outlet%'")" "6 0"
+    grep -q "^\*\*Outlets not resolved.\*\* 2 of the 3 open dams with results .*: I25-H2 (Hc/dx = 2), I25-H4 (Hc/dx = 4)\. " \
+        "$S/reports/neg/report.md"
+    expect "neg: report.md names I25-H2 and I25-H4, not I25-H6" $? 0
 
     # damaged run files: exit 2, the message names the file, nothing written.
     # monitors.h5 and final.h5 are sealed (solver/io.h): the whole-file checksum is

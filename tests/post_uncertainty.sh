@@ -107,6 +107,7 @@ expect "summary: no bands, and why" $? 0
 expect "table uncertainty: rows" "$(q "SELECT count(*) FROM uncertainty")" 0
 grep -h '^| I' "$S/results/unc/table2.md" "$S/reports/unc/report.md" | grep -q "±"
 expect "no ± in the rows of table2.md and report.md" $? 1
+expect "report.md says it has no uncertainty bands" "$(grep -c '^\*\*No uncertainty bands.\*\*' "$S/reports/unc/report.md")" 1
 snapshot base
 
 echo "  --- --uncertainty $G"
@@ -201,6 +202,7 @@ grep -q "Numerical uncertainty (±).\*\* $NB values of Table 2 carry a band, fro
     grep -q "| fr | free | I25-dx6.7 | 0.006667 | monotone | 2.6 | 2 % | 1.25 |" "$S/reports/unc/report.md"
 expect "report.md: the paragraph (source, assumption, the gci rows)" $? 0
 expect "report.md: ± in Table 2" "$(grep '^| I' "$S/reports/unc/report.md" | grep -o '±' | wc -l)" $NB
+expect "report.md: no 'No uncertainty bands' with bands" "$(grep -c 'No uncertainty bands' "$S/reports/unc/report.md")" 0
 expect "post_info: the source" "$(q "SELECT value FROM post_info WHERE key = 'uncertainty_source'")" "$G"
 snapshot bands
 

@@ -12,6 +12,8 @@
 # bands that this script computes again in awk:
 #   band_rel = gci_fine_rel (dx/dx_fine)^min(p, 2) (monotone, p set), gci_fine_rel otherwise
 #   band     = band_rel |value|
+# both stored to 2 significant digits (pipeline/post_util.c, post_round), the band
+# rounded from the unrounded band_rel.
 # It checks the table uncertainty, "value ± band" in table2.md, the columns
 # <metric>_band of table2.csv, the report's paragraph, the default database
 # (ROOT/results/conv_flume.db), bad databases (exit 2, nothing written), and that
@@ -105,6 +107,7 @@ expect "summary: no bands, and why" $? 0
 expect "table uncertainty: rows" "$(q "SELECT count(*) FROM uncertainty")" 0
 grep -h '^| I' "$S/results/unc/table2.md" "$S/reports/unc/report.md" | grep -q "±"
 expect "no ± in the rows of table2.md and report.md" $? 1
+expect "report.md says it has no uncertainty bands" "$(grep -c '^\*\*No uncertainty bands.\*\*' "$S/reports/unc/report.md")" 1
 snapshot base
 
 echo "  --- --uncertainty $G"
@@ -128,7 +131,8 @@ awk -v dxf=$DXF -v dxs="$DX_OF" -v rows="$GCI_ROWS" '
     NF == 3 && $3 != "-" { k = kind[$1]; if (!has[$2, k] || GG[$2, k] == "-") next
         rel = GG[$2, k]
         if (C[$2, k] == "monotone" && P[$2, k] != "-") { p = P[$2, k] + 0; if (p > 2) p = 2; rel = rel * (DX[$1] / dxf) ^ p }
-        v = $3 + 0; printf "%s %s %.17g %.17g %.17g\n", $1, $2, v, rel * (v < 0 ? -v : v), rel }' \
+        v = $3 + 0; printf "%s %s %.17g %.17g %.17g\n", $1, $2, v, sprintf("%.1e", rel * (v < 0 ? -v : v)) + 0,
+                           sprintf("%.1e", rel) + 0 }' \
     <<<"$vals" >"$S/expected"
 sqlite3 -separator ' ' "$DB" "SELECT case_id, metric, printf('%.17g', value), printf('%.17g', band),
     printf('%.17g', band_rel), dx_case_m, convergence, COALESCE(order_p, '-') FROM uncertainty ORDER BY rowid" \
@@ -158,12 +162,11 @@ expect "no band for the pending case" "$(q "SELECT count(*) FROM uncertainty WHE
 grep -q "; $NB uncertainty bands from $G (table gci)" "$S/post1.err"
 expect "summary: $NB bands and their database" $? 0
 
-# table2.md: "value ± band", the value to its column's digits, the band to 2
+# table2.md: "value ± band", both as stored (value to 4 significant digits or 4
+# decimals, band to 2 significant digits: %.6g prints them in full)
 nmd=0
 while read -r id m v b rel; do
-    d=4
-    case $m in fr | eb | cj) d=3 ;; esac
-    want=$(awk -v v="$v" -v b="$b" -v d=$d 'BEGIN { printf "%.*g ± %.2g", d, v, b }')
+    want=$(awk -v v="$v" -v b="$b" 'BEGIN { printf "%.6g ± %.6g", v, b }')
     if grep "^| $id |" "$S/results/unc/table2.md" | grep -qF "| $want |"; then nmd=$((nmd + 1))
     else flunk "table2.md: $id $m should show '$want'"; grep "^| $id |" "$S/results/unc/table2.md"; fi
 done <"$S/expected"
@@ -199,6 +202,7 @@ grep -q "Numerical uncertainty (±).\*\* $NB values of Table 2 carry a band, fro
     grep -q "| fr | free | I25-dx6.7 | 0.006667 | monotone | 2.6 | 2 % | 1.25 |" "$S/reports/unc/report.md"
 expect "report.md: the paragraph (source, assumption, the gci rows)" $? 0
 expect "report.md: ± in Table 2" "$(grep '^| I' "$S/reports/unc/report.md" | grep -o '±' | wc -l)" $NB
+expect "report.md: no 'No uncertainty bands' with bands" "$(grep -c 'No uncertainty bands' "$S/reports/unc/report.md")" 0
 expect "post_info: the source" "$(q "SELECT value FROM post_info WHERE key = 'uncertainty_source'")" "$G"
 snapshot bands
 

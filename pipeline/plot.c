@@ -659,17 +659,12 @@ static void fig_snapshots(struct plot_ctx *x, const struct post_case *c)
     }
 
     /* ---- speed over the flume */
-    double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ytop = -INFINITY, vmax = 0;
+    double xmin, xmax, ymin, ytop, vmax = 0;
+    post_snapshots_extent(sn, ns, &xmin, &xmax, &ymin, &ytop);
     for (int k = 0; k < ns; k++)
-        for (int i = 0; i < sn[k].n; i++) {
-            xmin = fmin(xmin, sn[k].x[i]);
-            xmax = fmax(xmax, sn[k].x[i]);
-            ymin = fmin(ymin, sn[k].y[i]);
-            if (sn[k].kind[i] == 0) {
-                ytop = fmax(ytop, sn[k].y[i]);
+        for (int i = 0; i < sn[k].n; i++)
+            if (sn[k].kind[i] == 0)
                 vmax = fmax(vmax, sn[k].speed[i]);
-            }
-        }
     double ymax = fmax(ytop, 0.2) + 0.05; /* the barrier runs up to 1 m: show the flow, not the whole dam */
     int width = 1300;
     double aspect = (ymax - ymin) / (xmax - xmin);

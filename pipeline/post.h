@@ -264,6 +264,9 @@ struct snapshot {
 /* Read root/run_dir/name (snap_NNNNNN.h5 or final.h5). 0 or -1 with msg. */
 int post_snapshot_read(const char *path, struct snapshot *sn, char *msg, size_t n);
 void post_snapshot_free(struct snapshot *sn);
+/* The view of the particle figures over ns snapshots: the extent of every particle
+ * (x, y) and the top of the fluid (ytop), in the flume frame. */
+void post_snapshots_extent(const struct snapshot *sn, int ns, double *xmin, double *xmax, double *ymin, double *ytop);
 
 /* ---------------------------------------------------------------- post_compute.c */
 

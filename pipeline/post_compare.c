@@ -7,7 +7,8 @@
  * case's own columns theta_deg, hc_m, kind, status, nor the *_band columns), writes
  * into OUT:
  *   compare.csv   run, metric, a, b, diff = b - a, rel_pct = 100 (b - a) / |a|
- *                 (empty where a value is NULL, rel_pct also where a = 0)
+ *                 (empty where a value is NULL, rel_pct also where a = 0; diff to
+ *                 the metric's digits, rel_pct to 2 significant ones: post_round)
  *   compare.md    per metric: the cases compared, the mean and the largest relative
  *                 difference; then every row
  *   compare_rel.png, .svg   the relative differences, one series per metric
@@ -124,7 +125,10 @@ int post_compare(const char *a_path, const char *b_path, const char *out_dir, in
             if (k < 0)
                 continue;
             double a = cell_value(&ta, i, ja), b = cell_value(&tb, k, jb);
-            double d = b - a, rel = isfinite(d) && a != 0 ? 100 * d / fabs(a) : NAN;
+            /* the difference to the metric's own digits, the relative one as an error
+             * estimate (post_round's rule) */
+            double d = post_round(b - a, post_metric_digits(ta.col[ja]));
+            double rel = isfinite(d) && a != 0 ? post_round(100 * (b - a) / fabs(a), POST_SIG2) : NAN;
             char sa[32], sb[32], sd[32], sr[32];
             post_fmt_double(a, sa, sizeof sa);
             post_fmt_double(b, sb, sizeof sb);

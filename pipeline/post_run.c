@@ -93,18 +93,12 @@ static int draw_frames(const struct post_case *c, const struct post_run_options 
     const double th = c->theta_deg * M_PI / 180, ct = cos(th), st = sin(th);
     /* the view: the fluid's extent over all frames, the walls cut a little above it (the
      * dam runs up to 1 m: show the flow, not the whole dam) */
-    double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ytop = -INFINITY;
+    double xmin, xmax, ymin, ytop;
+    post_snapshots_extent(sn, ns, &xmin, &xmax, &ymin, &ytop);
     int nval = 0;
     for (int k = 0; k < ns; k++)
-        for (int i = 0; i < sn[k].n; i++) {
-            xmin = fmin(xmin, sn[k].x[i]);
-            xmax = fmax(xmax, sn[k].x[i]);
-            ymin = fmin(ymin, sn[k].y[i]);
-            if (sn[k].kind[i] == 0) {
-                ytop = fmax(ytop, sn[k].y[i]);
-                nval++;
-            }
-        }
+        for (int i = 0; i < sn[k].n; i++)
+            nval += sn[k].kind[i] == 0;
     const double ymax = fmax(ytop, 0.2) + 0.05;
     /* the colour range: speed from 0 to its maximum; pressure from 0 to its 98th
      * percentile (a few splashing particles do not set it; tensile SPH pressures at the

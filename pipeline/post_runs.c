@@ -447,3 +447,17 @@ void post_snapshot_free(struct snapshot *sn)
     free(sn->kind);
     memset(sn, 0, sizeof *sn);
 }
+
+void post_snapshots_extent(const struct snapshot *sn, int ns, double *xmin, double *xmax, double *ymin, double *ytop)
+{
+    *xmin = *ymin = INFINITY;
+    *xmax = *ytop = -INFINITY;
+    for (int k = 0; k < ns; k++)
+        for (int i = 0; i < sn[k].n; i++) {
+            *xmin = fmin(*xmin, sn[k].x[i]);
+            *xmax = fmax(*xmax, sn[k].x[i]);
+            *ymin = fmin(*ymin, sn[k].y[i]);
+            if (sn[k].kind[i] == 0)
+                *ytop = fmax(*ytop, sn[k].y[i]);
+        }
+}

@@ -79,23 +79,33 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 # ASan the runtime is preloaded before it)
 FAULTSHIM := $(BUILD)/tests/faultshim.so
 
-# dfsph-sweep, the batch driver (pipeline/): SQLite and libconfig, not the solver library
-# (but its command-line convention, solver/cli.c, and the code version)
-SWEEP_SRC := $(wildcard pipeline/sweep*.c pipeline/launch*.c pipeline/study*.c pipeline/db*.c)
-SWEEP_OBJ := $(SWEEP_SRC:%.c=$(BUILD)/%.o) $(BUILD)/solver/cli.o $(BUILD)/version.o
+# The pipeline (pipeline/): one folder per program, and what both use.
+# pipeline/common/: text buffers and number formatting of dfsph-sweep and dfsph-post
+COMMON_SRC := $(wildcard pipeline/common/*.c)
+COMMON_OBJ := $(COMMON_SRC:%.c=$(BUILD)/%.o)
+$(BUILD)/pipeline/%.o: ALL_CFLAGS += -Ipipeline/common
+
+# dfsph-sweep, the batch driver (pipeline/sweep/): SQLite and libconfig, not the solver
+# library (but its command-line convention, solver/cli.c, its file helpers,
+# solver/fileutil.c, and the code version)
+SWEEP_SRC := $(wildcard pipeline/sweep/*.c)
+SWEEP_OBJ := $(SWEEP_SRC:%.c=$(BUILD)/%.o) $(COMMON_OBJ) $(BUILD)/solver/cli.o $(BUILD)/solver/fileutil.o \
+             $(BUILD)/version.o
+$(BUILD)/pipeline/sweep/%.o: ALL_CFLAGS += -Ipipeline/sweep
 
 PROGRAMS := $(BIN)/dfsph-solve $(BIN)/dfsph-sweep
 
 # dfsph-post (issue 5): the study's metrics, tables, figures and report
-POST_SRC := $(wildcard pipeline/post*.c pipeline/metrics*.c pipeline/plot*.c)
-POST_OBJ := $(POST_SRC:%.c=$(BUILD)/%.o)
+POST_SRC := $(wildcard pipeline/post/*.c)
+POST_OBJ := $(POST_SRC:%.c=$(BUILD)/%.o) $(COMMON_OBJ)
+$(BUILD)/pipeline/post/%.o: ALL_CFLAGS += -Ipipeline/post
 PROGRAMS += $(BIN)/dfsph-post
 
 # The fuzz targets (tests/fuzz/, docs/hardening.md), each also linked with a plain
 # main() that replays the committed corpus and regression inputs (test fuzz_replay):
 # normal compiler, normal SANITIZE flags, no libFuzzer.
 FUZZ_TARGETS := config checkpoint monitors
-FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post_main.o,$(POST_OBJ))
+FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
@@ -148,7 +158,7 @@ $(BIN)/dfsph-post: $(POST_OBJ) $(LIB)
 	$(Q)$(CC) $(ALL_LDFLAGS) $^ $(LDLIBS) -o $@
 
 # the metrics tests link the pure metric functions
-$(BUILD)/tests/test_metrics: $(BUILD)/tests/test_metrics.o $(BUILD)/pipeline/metrics.o $(LIB)
+$(BUILD)/tests/test_metrics: $(BUILD)/tests/test_metrics.o $(BUILD)/pipeline/post/metrics.o $(LIB)
 $(BIN)/dfsph-sweep: $(SWEEP_OBJ)
 	@mkdir -p $(@D)
 	@echo "  LINK    $@"
@@ -159,7 +169,7 @@ $(FAULTSHIM): tests/faultshim.c
 	@echo "  CC      $@"
 	$(Q)$(CC) -std=c11 -D_GNU_SOURCE $(WARN) $(if $(WERROR),-Werror) $(CFLAGS) -fPIC -shared $< -o $@ -ldl -lpthread
 
-$(BUILD)/tests/fuzz/%.o: ALL_CFLAGS += -Ipipeline -Itests/fuzz
+$(BUILD)/tests/fuzz/%.o: ALL_CFLAGS += -Ipipeline/post -Ipipeline/common -Itests/fuzz
 
 $(BUILD)/tests/fuzz_replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o \
                               $(FUZZ_POST_OBJ) $(LIB)
@@ -261,9 +271,9 @@ FUZZ_SECONDS ?= 60
 FUZZ_BUILD := build/fuzz
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 FUZZ_CFLAGS := -std=c11 -D_GNU_SOURCE -ffp-contract=off $(WARN) -Wno-unknown-pragmas $(if $(WERROR),-Werror) \
-               -O1 -g -fsanitize=fuzzer-no-link $(FUZZ_SAN) $(PKG_CFLAGS) -Isolver -Ipipeline -Itests/fuzz -MMD -MP
+               -O1 -g -fsanitize=fuzzer-no-link $(FUZZ_SAN) $(PKG_CFLAGS) -Isolver -Ipipeline/post -Ipipeline/common -Itests/fuzz -MMD -MP
 FUZZ_LIB_SRC := $(filter-out solver/main.c solver/run.c,$(wildcard solver/*.c)) \
-                $(filter-out pipeline/post_main.c,$(POST_SRC)) tests/fuzz/common.c
+                $(filter-out pipeline/post/post_main.c,$(POST_SRC)) $(COMMON_SRC) tests/fuzz/common.c
 FUZZ_LIB_OBJ := $(FUZZ_LIB_SRC:%.c=$(FUZZ_BUILD)/%.o) $(FUZZ_BUILD)/version.o
 # checkpoint_raw, monitors_raw: fuzz_checkpoint.c, fuzz_monitors.c behind the
 # checksum gate of sealed files (each seals its inputs); report-only in tests/fuzz/run.sh

@@ -305,7 +305,7 @@ int checkpoint_write(const char *dir, const struct sim *s, const struct monitor 
         ckpt_path(dir, steps[k], old, sizeof old);
         unlink(old);
     }
-    io_fsync_dir(dir);
+    file_fsync_dir(dir);
     return 0;
 }
 

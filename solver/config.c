@@ -181,7 +181,7 @@ static struct cfg *cfg_new(const char *origin)
     return c;
 }
 
-/* The top-level setting that makes a file a study of dfsph-sweep (pipeline/study.h)
+/* The top-level setting that makes a file a study of dfsph-sweep (pipeline/sweep/study.h)
  * rather than a scene: `presets`, `axes` or `cases` (a study without axes lists its
  * cases), none of them a scene key; NULL if none. */
 static const char *study_key(const config_t *lc)

@@ -56,7 +56,7 @@ struct key_spec {
 extern const struct key_spec config_keys[];
 extern const int config_n_keys;
 
-/* A study file (pipeline/study.h: a `presets`, `axes` or `cases` setting) is refused
+/* A study file (pipeline/sweep/study.h: a `presets`, `axes` or `cases` setting) is refused
  * with a message that says so. */
 int cfg_load(struct cfg **out, const char *path, struct cfg_error *err);
 /* 1 if path is a readable libconfig file with the settings of a study. */

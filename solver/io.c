@@ -296,36 +296,6 @@ int io_read_fields(hid_t file, const char *grpname, struct sim *s, char *msg, si
 
 /* ---------------------------------------------------------------- files */
 
-int io_fsync_path(const char *path)
-{
-    int fd = open(path, O_RDONLY);
-    if (fd < 0)
-        return -1;
-    int rc = fsync(fd);
-    close(fd);
-    return rc;
-}
-
-int io_fsync_dir(const char *dir)
-{
-    int fd = open(dir, O_RDONLY | O_DIRECTORY);
-    if (fd < 0)
-        return -1;
-    int rc = fsync(fd);
-    close(fd);
-    return rc;
-}
-
-static void dir_of(const char *path, char *dir, size_t n)
-{
-    snprintf(dir, n, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *slash = '\0';
-    else
-        snprintf(dir, n, ".");
-}
-
 int io_fault(const char *site)
 {
     /* The one piece of mutable file-level state in the solver: a test hook's
@@ -361,47 +331,6 @@ hid_t io_mem_file(void)
     return f;
 }
 
-int io_write_bytes_atomic(const char *path, const void *buf, size_t len)
-{
-    char tmp[4200], dir[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0)
-        return -1;
-    const char *p = buf;
-    size_t left = len;
-    int rc = 0;
-    while (left > 0) {
-        ssize_t w = write(fd, p, left);
-        if (w < 0) {
-            if (errno == EINTR)
-                continue;
-            rc = -1;
-            break;
-        }
-        p += w;
-        left -= (size_t)w;
-    }
-    if (rc == 0 && fsync(fd) != 0)
-        rc = -1;
-    int e = errno;
-    if (close(fd) != 0 && rc == 0) {
-        rc = -1;
-        e = errno;
-    }
-    if (rc == 0 && rename(tmp, path) != 0) {
-        rc = -1;
-        e = errno;
-    }
-    if (rc != 0) {
-        unlink(tmp);
-        errno = e;
-        return -1;
-    }
-    dir_of(path, dir, sizeof dir);
-    io_fsync_dir(dir);
-    return 0;
-}
 
 static int commit_image(hid_t f, const char *path, const char *site, int sealed);
 
@@ -555,7 +484,7 @@ static int commit_image(hid_t f, const char *path, const char *site, int sealed)
         io_seal_append(img, (size_t)size);
         size += IO_SEAL_SIZE;
     }
-    int rc = io_fault(site) ? -1 : io_write_bytes_atomic(path, img, (size_t)size);
+    int rc = io_fault(site) ? -1 : file_write_atomic(path, img, (size_t)size);
     int e = errno;
     free(img);
     errno = e;

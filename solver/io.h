@@ -23,6 +23,8 @@
 #define DFSPH_IO_H
 
 #include <hdf5.h>
+
+#include "fileutil.h"
 #include <stddef.h>
 
 #include "version.h"
@@ -92,9 +94,6 @@ int io_sealed_name(const char *path);
  * final.h5). */
 hid_t io_open_output(const char *path, char *msg, size_t n);
 
-/* Write bytes to path atomically (temporary name, fsync, rename, fsync dir). */
-int io_write_bytes_atomic(const char *path, const void *buf, size_t len);
-
 /* The attributes and /particles of a particle file, into an open file. */
 int io_write_particle_content(hid_t f, struct sim *s, const char *config_text);
 /* A whole particle file, atomically. `site`: "snapshot" or "final". 0 or -1. */
@@ -127,10 +126,6 @@ char *io_get_attr_string(hid_t obj, const char *name);
  * reads the whole extent into the buffer with H5S_ALL, so a reader that sized it
  * by a truncated or partial shape would overflow it. */
 int io_dataset_shape(hid_t d, int max_rank, size_t elem_size, hsize_t *dims);
-
-/* fsync a file by path, and a directory. 0 or -1. */
-int io_fsync_path(const char *path);
-int io_fsync_dir(const char *dir);
 
 /* XDMF index of the snapshots of a run (snap_<index[k]>.h5 at times[k], npart[k] rows
  * of which the first n_ghost are ghosts: their number never changes in a run), rewritten

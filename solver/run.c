@@ -67,41 +67,6 @@ static int clear_run_files(const char *dir)
     return 0;
 }
 
-static int mkdir_p(const char *dir)
-{
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s", dir);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
-        return -1;
-    return 0;
-}
-
-static int write_text_atomic(const char *path, const char *text)
-{
-    char tmp[4400];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f)
-        return -1;
-    int rc = fputs(text, f) < 0 ? -1 : 0;
-    if (fflush(f) != 0 || fsync(fileno(f)) != 0)
-        rc = -1;
-    if (fclose(f) != 0)
-        rc = -1;
-    if (rc == 0 && rename(tmp, path) != 0)
-        rc = -1;
-    if (rc)
-        unlink(tmp);
-    return rc;
-}
-
 static int cmp_names(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
 /* "a, b, c": the scenes of configs/ (their names, without .cfg; the studies of
@@ -221,7 +186,7 @@ static void write_timing(const char *dir, const struct sim *s, double wall)
                        (long long)s->n_ghost_partial, (long long)s->n_ghost_rows);
     for (int i = 0; i < TIMER_COUNT && len > 0 && len < (int)sizeof buf; i++)
         len += snprintf(buf + len, sizeof buf - (size_t)len, "time_%s %.6f\n", names[i], s->timer[i]);
-    if (len <= 0 || len >= (int)sizeof buf || io_write_bytes_atomic(path, buf, (size_t)len) != 0)
+    if (len <= 0 || len >= (int)sizeof buf || file_write_atomic(path, buf, (size_t)len) != 0)
         fprintf(stderr, "dfsph-solve: warning: cannot write %s: %s (the run's results are complete)\n", path,
                 strerror(errno));
 }
@@ -293,7 +258,7 @@ static void write_status(struct run *r, const char *state, const char *message)
              state, (long)getpid(), host, r->s ? r->s->t : 0.0, r->s ? r->s->par.t_end : 0.0,
              r->s ? (long long)r->s->step : 0LL, wall_time() - r->t_start_wall,
              (double)now.tv_sec + 1e-9 * (double)now.tv_nsec, dfsph_version, message ? message : "");
-    io_write_bytes_atomic(path, text, strlen(text)); /* best effort: the status is advisory */
+    file_write_atomic(path, text, strlen(text)); /* best effort: the status is advisory */
     r->last_status_wall = wall_time();
 }
 
@@ -446,7 +411,7 @@ int run_main(const struct run_opts *o)
         free(r.physics);
         return EXIT_OK;
     }
-    if (mkdir_p(o->out_dir) != 0) {
+    if (file_mkdir_p(o->out_dir) != 0) {
         fprintf(stderr, "dfsph-solve: --out %s: cannot create: %s\n", o->out_dir, strerror(errno));
         free(r.config);
         free(r.physics);
@@ -500,7 +465,7 @@ int run_main(const struct run_opts *o)
 
     char file[4400];
     snprintf(file, sizeof file, "%s/config.resolved.cfg", o->out_dir);
-    if (write_text_atomic(file, r.config) != 0) {
+    if (file_write_atomic(file, r.config, strlen(r.config)) != 0) {
         fprintf(stderr, "dfsph-solve: cannot write %s: %s\n", file, strerror(errno));
         monitor_free(&r.mon);
         sim_free(s);
@@ -558,7 +523,7 @@ int run_main(const struct run_opts *o)
             snprintf(file, sizeof file, "%s/blowup.txt", o->out_dir);
             char text[600];
             snprintf(text, sizeof text, "%s\n", s->status_msg);
-            write_text_atomic(file, text);
+            file_write_atomic(file, text, strlen(text));
             monitor_sample(&r.mon, s);
             monitor_write_file(&r.mon, o->out_dir);
             rc = EXIT_BLOWUP;

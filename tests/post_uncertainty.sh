@@ -12,7 +12,7 @@
 # bands that this script computes again in awk:
 #   band_rel = gci_fine_rel (dx/dx_fine)^min(p, 2) (monotone, p set), gci_fine_rel otherwise
 #   band     = band_rel |value|
-# both stored to 2 significant digits (pipeline/post_util.c, post_round), the band
+# both stored to 2 significant digits (pipeline/post/post_util.c, post_round), the band
 # rounded from the unrounded band_rel.
 # It checks the table uncertainty, "value ± band" in table2.md, the columns
 # <metric>_band of table2.csv, the report's paragraph, the default database

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tests/sql_audit.sh [SRC...] -- every SQL statement in pipeline/*.c is a constant:
+# tests/sql_audit.sh [SRC...] -- every SQL statement in pipeline/*/*.c is a constant:
 # values reach SQLite only as bound parameters (issue 9), never pasted into the text.
 #
 # For each call of sqlite3_prepare_v2, sqlite3_prepare, sqlite3_exec, db_exec and
@@ -11,7 +11,7 @@
 # checked where they are called. Prints every call it checked, by file, and the ones it refuses.
 set -u
 cd "$(dirname "$0")/.."
-[ $# -gt 0 ] && SRC=("$@") || SRC=(pipeline/*.c)
+[ $# -gt 0 ] && SRC=("$@") || SRC=(pipeline/*/*.c)
 perl -e '
 my ($calls, $bad) = (0, 0);
 for my $f (@ARGV) {
@@ -38,7 +38,7 @@ for my $f (@ARGV) {
         my $line = 1 + (substr($flat, 0, pos($flat)) =~ tr/\n//);
         print "  $f:$line: SQL built by formatting ($1)  FAIL\n"; $bad++;
     }
-    while ($flat =~ /\b(s?n?printf|sb_addf)\s*\([^;]*?"[^"]*\b(SELECT|INSERT|UPDATE|DELETE|REPLACE)\b[^"]*%[^"]*"/g) {
+    while ($flat =~ /\b(s?n?printf|sb_printf)\s*\([^;]*?"[^"]*\b(SELECT|INSERT|UPDATE|DELETE|REPLACE)\b[^"]*%[^"]*"/g) {
         my $line = 1 + (substr($flat, 0, pos($flat)) =~ tr/\n//);
         print "  $f:$line: a formatted string with SQL and a value in it ($2)  FAIL\n"; $bad++;
     }

@@ -1,5 +1,5 @@
 /*
- * test_metrics -- the metrics of dfsph-post (pipeline/metrics.h) on synthetic series
+ * test_metrics -- the metrics of dfsph-post (pipeline/post/metrics.h) on synthetic series
  * with known answers. Each check prints what it measured and its tolerance.
  *
  *  1. smoothing: a linear series is reproduced exactly by the centred mean inside
@@ -26,7 +26,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "../pipeline/metrics.h"
+#include "../pipeline/post/metrics.h"
 
 static int check(const char *what, double measured, double tol)
 {

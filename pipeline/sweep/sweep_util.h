@@ -19,6 +19,9 @@
 #include <stddef.h>
 #include <sys/types.h>
 
+#include "fileutil.h" /* file_write_atomic, file_mkdir_p */
+#include "text.h"     /* struct strbuf, fmt_double */
+
 /* ---- process identity */
 struct proc_ident {
     char host[256];
@@ -71,13 +74,8 @@ struct run_status {
 int run_status_read(const char *run_dir, struct run_status *st);
 
 /* ---- files, strings, time */
-int mkdir_p(const char *dir);
-/* Write text to path atomically (temporary file, fsync, rename). 0 or -1. */
-int write_file_atomic(const char *path, const char *text);
 /* Append a line (a newline is added) to path. 0 or -1. */
 int append_line(const char *path, const char *line);
-/* The whole file (malloc'd) from byte offset `from`, at most `max` bytes from its end; NULL if unreadable. */
-char *read_file_from(const char *path, long long from, size_t max);
 long long file_size(const char *path); /* -1 if absent */
 int path_exists(const char *path);
 /* ISO-8601 UTC: 2024-05-01T12:34:56Z */
@@ -90,20 +88,8 @@ double unix_now(void);
 double seconds_since_iso(const char *iso);
 /* hh:mm:ss, or "-" for a negative or non-finite value. */
 void fmt_duration(double s, char *buf, size_t n);
-/* Shortest %g text that reads back as the same double. */
-void fmt_real(double v, char *buf, size_t n);
 /* malloc'd copy (exits on out of memory, like every allocation here). */
 char *xstrdup(const char *s);
 void *xrealloc(void *p, size_t n);
-
-/* A growing string. */
-struct sbuf {
-    char *s;
-    size_t len, cap;
-};
-void sb_add(struct sbuf *b, const char *text);
-void sb_addf(struct sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-/* The text (never NULL; the caller owns it); the buffer is empty afterwards. */
-char *sb_take(struct sbuf *b);
 
 #endif

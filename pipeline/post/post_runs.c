@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <hdf5.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -304,38 +305,11 @@ int post_case_load(struct post_case *c, const char *root, char *msg, size_t n)
 
 /* ---------------------------------------------------------------- snapshots */
 
-/* the whole text file at path (NUL-terminated, malloc'd), or NULL */
-static char *read_text_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t len = 0, cap = 8192;
-    char *buf = malloc(cap);
-    for (size_t k; buf && (k = fread(buf + len, 1, cap - len - 1, f)) > 0;) {
-        len += k;
-        if (len + 1 == cap) {
-            char *nb = realloc(buf, cap *= 2);
-            if (!nb)
-                free(buf);
-            buf = nb;
-        }
-    }
-    if (buf && ferror(f)) {
-        free(buf);
-        buf = NULL;
-    }
-    fclose(f);
-    if (buf)
-        buf[len] = '\0';
-    return buf;
-}
-
 int post_run_load(struct post_case *c, const char *dir, char *msg, size_t n)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/config.resolved.cfg", dir);
-    char *config = read_text_file(path);
+    char *config = read_file_from(path, 0, SIZE_MAX);
     if (!config) {
         snprintf(msg, n, "%s: %s (not a run directory of dfsph-solve?)", path, strerror(errno));
         return -1;

@@ -327,9 +327,9 @@ static void compute_case(struct post_study *st, int i)
                 m->cj = post_round(metrics_cj(m->hj, hj0), post_metric_digits("cj"));
                 if (m->cj < 0) { /* flagged, and left out of the fits (post_cj_fit_point) */
                     char v[3][32];
-                    post_fmt_double(m->cj, v[0], sizeof v[0]);
-                    post_fmt_double(m->hj, v[1], sizeof v[1]);
-                    post_fmt_double(hj0, v[2], sizeof v[2]);
+                    fmt_double(m->cj, v[0], sizeof v[0]);
+                    fmt_double(m->hj, v[1], sizeof v[1]);
+                    fmt_double(hj0, v[2], sizeof v[2]);
                     post_note_append(st, id, "cj",
                                      "Cj = %s < 0: Hj = %s m is above Hj0 = %s m of the closed dam %s; left out of "
                                      "the fits Cj = a (Hc/h_max)^b, which cannot take a raised jump",
@@ -422,7 +422,7 @@ static void fit_one(struct post_study *st, double theta)
             n++;
         } else {
             char v[32];
-            post_fmt_double(c->m.cj, v, sizeof v);
+            fmt_double(c->m.cj, v, sizeof v);
             note_cat(neg, sizeof neg, "%s%s (Cj = %s)", n_neg++ ? ", " : "", c->id, v);
         }
     }

@@ -10,74 +10,6 @@
 #include "io.h"
 #include "post.h"
 
-void sb_printf(struct strbuf *b, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    va_list ap2;
-    va_copy(ap2, ap);
-    int need = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    if (need < 0) {
-        va_end(ap2);
-        return;
-    }
-    if (b->len + (size_t)need + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 4096;
-        while (cap < b->len + (size_t)need + 1)
-            cap *= 2;
-        char *s = realloc(b->s, cap);
-        if (!s) {
-            fprintf(stderr, "dfsph-post: out of memory\n");
-            exit(1);
-        }
-        b->s = s;
-        b->cap = cap;
-    }
-    vsnprintf(b->s + b->len, (size_t)need + 1, fmt, ap2);
-    va_end(ap2);
-    b->len += (size_t)need;
-}
-
-void sb_free(struct strbuf *b)
-{
-    free(b->s);
-    b->s = NULL;
-    b->len = b->cap = 0;
-}
-
-int sb_write_file(const struct strbuf *b, const char *path)
-{
-    return io_write_bytes_atomic(path, b->s ? b->s : "", b->len);
-}
-
-int sb_same_as_file(const struct strbuf *b, const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return 0;
-    int same = 1;
-    size_t off = 0;
-    char buf[65536];
-    size_t k;
-    while (same && (k = fread(buf, 1, sizeof buf, f)) > 0) {
-        if (off + k > b->len || memcmp(buf, b->s + off, k) != 0)
-            same = 0;
-        off += k;
-    }
-    fclose(f);
-    return same && off == b->len;
-}
-
-void post_fmt_double(double v, char *buf, size_t n)
-{
-    for (int prec = 15; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, v);
-        if (strtod(buf, NULL) == v)
-            return;
-    }
-}
-
 /*
  * The digits kept. Every value dfsph-post computes is rounded where it is made
  * (post_compute.c, post_uncertainty.c, post_db.c), and stored and printed as rounded:
@@ -104,7 +36,7 @@ void post_fmt_double(double v, char *buf, size_t n)
  *              observed orders: estimates of an error, themselves uncertain by tens of
  *              per cent (from n - 2 degrees of freedom, from three grid levels).
  * Inputs are kept as configured (theta, Hc, dx; the smoothing window is printed in
- * its shortest form, post_fmt_double).
+ * its shortest form, fmt_double).
  */
 double post_round(double v, enum post_digits d)
 {

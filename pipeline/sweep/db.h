@@ -26,7 +26,7 @@
 #include <sqlite3.h>
 #include <stddef.h>
 
-#define DB_SCHEMA_VERSION 1
+#include "study_db.h" /* STUDY_DB_SCHEMA_VERSION */
 
 struct db {
     sqlite3 *h;

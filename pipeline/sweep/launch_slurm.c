@@ -128,14 +128,14 @@ static int find_program(const char *name, char *buf, size_t n)
     return -1;
 }
 
-static void sh_quote(struct sbuf *b, const char *s)
+static void sh_quote(struct strbuf *b, const char *s)
 {
     sb_add(b, "'");
     for (; *s; s++) {
         if (*s == '\'')
             sb_add(b, "'\\''");
         else
-            sb_addf(b, "%c", *s);
+            sb_printf(b, "%c", *s);
     }
     sb_add(b, "'");
 }
@@ -222,7 +222,7 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
         close(c[i].lock_fd); /* the task takes the lock where it runs (here too, on a one-node cluster) */
         c[i].lock_fd = -1;
     }
-    if (mkdir_p(dir)) {
+    if (file_mkdir_p(dir)) {
         snprintf(msg, sizeof msg, "cannot create %s: %s", dir, strerror(errno));
         submit_failed(dr, c, n, msg);
         return;
@@ -232,35 +232,35 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
     snprintf(manifest, sizeof manifest, "%s.cases", base);
     snprintf(out_pat, sizeof out_pat, "%s/slurm-%%A_%%a.out", dir);
 
-    struct sbuf m = {0};
+    struct strbuf m = {0};
     for (int i = 0; i < n; i++) {
         char cfg[4400];
         snprintf(cfg, sizeof cfg, "%s/case.cfg", c[i].run_dir);
-        if (write_file_atomic(cfg, c[i].config)) {
+        if (file_write_atomic(cfg, c[i].config, strlen(c[i].config))) {
             snprintf(msg, sizeof msg, "cannot write %s: %s", cfg, strerror(errno));
             free(sb_take(&m));
             submit_failed(dr, c, n, msg);
             return;
         }
-        sb_addf(&m, "%s\t%d\t%s\n", c[i].id, c[i].attempt, c[i].run_dir);
+        sb_printf(&m, "%s\t%d\t%s\n", c[i].id, c[i].attempt, c[i].run_dir);
     }
     char *mtext = sb_take(&m);
-    int wrote = write_file_atomic(manifest, mtext);
+    int wrote = file_write_atomic(manifest, mtext, strlen(mtext));
     free(mtext);
 
-    struct sbuf b = {0};
+    struct strbuf b = {0};
     char now[32];
     iso_now(now, sizeof now);
-    sb_addf(&b, "#!/bin/bash\n# dfsph-sweep: study %s, %d task%s submitted %s by driver pid %ld on %s.\n"
+    sb_printf(&b, "#!/bin/bash\n# dfsph-sweep: study %s, %d task%s submitted %s by driver pid %ld on %s.\n"
                 "# Task i runs the case on line i+1 of the manifest (id, attempt, run directory).\n",
             dr->paths.name, n, n == 1 ? "" : "s", now, dr->me.pid, dr->me.host);
     sb_add(&b, "set -u\nmanifest=");
     sh_quote(&b, manifest);
     sb_add(&b, "\nsolver=");
     sh_quote(&b, dr->o->solver);
-    sb_addf(&b, "\nthreads=%d\n", dr->threads);
+    sb_printf(&b, "\nthreads=%d\n", dr->threads);
     if (dr->o->time_limit_s > 0)
-        sb_addf(&b, "max_wall=%.0f\n", max_wall(dr->o->time_limit_s));
+        sb_printf(&b, "max_wall=%.0f\n", max_wall(dr->o->time_limit_s));
     else
         sb_add(&b, "max_wall=\n");
     sb_add(&b,
@@ -301,7 +301,7 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
            "put ended \"$rc\" \"$sig\"\n"
            "exit 0\n");
     char *stext = sb_take(&b);
-    wrote = wrote || write_file_atomic(script, stext);
+    wrote = wrote || file_write_atomic(script, stext, strlen(stext));
     free(stext);
     if (wrote || chmod(script, 0755)) {
         snprintf(msg, sizeof msg, "cannot write %s: %s", script, strerror(errno));

@@ -33,6 +33,7 @@
 #include "io.h"
 #include "metrics.h"
 #include "post.h"
+#include "study_db.h"
 
 /* an error of the disk or the system, not of the file's contents */
 static int is_io_error(int code)
@@ -71,8 +72,9 @@ struct sqlite3 *post_db_open(const char *path, char *msg, size_t n, int *io_erro
         rows++;
     }
     sqlite3_finalize(st);
-    if (rows != 1 || version != 1) {
-        snprintf(msg, n, "%s: schema_version is %d (%d rows); dfsph-post reads version 1", path, version, rows);
+    if (rows != 1 || version != STUDY_DB_SCHEMA_VERSION) {
+        snprintf(msg, n, "%s: schema_version is %d (%d rows); dfsph-post reads version %d", path, version, rows,
+                 STUDY_DB_SCHEMA_VERSION);
         sqlite3_close(db);
         return NULL;
     }
@@ -252,14 +254,20 @@ static int write_all(sqlite3 *db, const struct post_study *s)
     enum { N_STMT = 9 };
     const char *sql[N_STMT] = {
         "INSERT INTO post_info (key, value) VALUES (?1, ?2)",
-        "INSERT INTO post_cases VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
-        "INSERT INTO metrics VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
-        "INSERT INTO metric_notes VALUES (?1, ?2, ?3)",
-        "INSERT INTO fits VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
-        "INSERT INTO fit_values VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
-        "INSERT INTO jump_models VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
-        "INSERT INTO case_series VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
-        "INSERT INTO uncertainty VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
+        "INSERT INTO post_cases (case_id, theta_deg, hc_m, kind, status, dx_m, t_end_s, samples, code_version,"
+        " wall_s, free_ref, closed_ref) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+        "INSERT INTO metrics (case_id, hmax_m, umax_m_s, fr, hj_m, hj_ffm_m, hj_mj_m, qp_m2_s, qpf_ratio, qr_m2_s,"
+        " re_pct, eb, cj, hc_over_hmax) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
+        "INSERT INTO metric_notes (case_id, metric, note) VALUES (?1, ?2, ?3)",
+        "INSERT INTO fits (quantity, scope, theta_deg, a, b, se_a, se_b, r2, n, method, note"
+        ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
+        "INSERT INTO fit_values (case_id, quantity, scope, x, y, y_fit) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+        "INSERT INTO jump_models (case_id, model, hj_m, hj_over_h, h_m, u_m_s, fr, hj_sim_m, formula, source"
+        ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+        "INSERT INTO case_series (case_id, series, units, samples, raw_max, raw_t_max, smooth_max, smooth_t_max"
+        ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+        "INSERT INTO uncertainty (case_id, metric, value, band, band_rel, convergence, order_p, dx_case_m, source"
+        ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
     };
     sqlite3_stmt *st[N_STMT] = {0};
     int rc = 0;
@@ -269,7 +277,7 @@ static int write_all(sqlite3 *db, const struct post_study *s)
 
     /* post_info */
     char buf[64];
-    post_fmt_double(s->smooth, buf, sizeof buf); /* as given: 0.05, not 0.050000000000000003 */
+    fmt_double(s->smooth, buf, sizeof buf); /* as given: 0.05, not 0.050000000000000003 */
     const char *info[][2] = {{"post_schema", "1"},
                              {"dfsph_post_version", dfsph_version},
                              {"smooth_window_s", buf},
@@ -507,7 +515,7 @@ int post_db_table2(struct sqlite3 *db, struct table *t, char *msg, size_t n)
                 t->cell[k] = NULL;
             } else if (ty == SQLITE_FLOAT) {
                 char b[64];
-                post_fmt_double(sqlite3_column_double(st, j), b, sizeof b);
+                fmt_double(sqlite3_column_double(st, j), b, sizeof b);
                 t->cell[k] = strdup(b);
             } else {
                 t->cell[k] = col_text(st, j);
@@ -616,7 +624,7 @@ int post_db_table2_bands(struct sqlite3 *db, struct table *t, char *msg, size_t 
         for (int k = 0; k < n_hits; k++) {
             size_t c = (size_t)hits[k].row * (size_t)ncol + (size_t)band_col[hits[k].col];
             char b[64];
-            post_fmt_double(hits[k].band, b, sizeof b);
+            fmt_double(hits[k].band, b, sizeof b);
             free(cell[c]);
             cell[c] = strdup(b);
             is_num[c] = 1;

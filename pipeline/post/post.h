@@ -33,20 +33,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-/* ---------------------------------------------------------------- text buffer */
-
-struct strbuf {
-    char *s;
-    size_t len, cap;
-};
-void sb_printf(struct strbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-void sb_free(struct strbuf *b);
-/* Write the buffer to path atomically (temporary name, fsync, rename). 0 or -1. */
-int sb_write_file(const struct strbuf *b, const char *path);
-/* 1 if the file at path holds exactly the buffer's bytes. */
-int sb_same_as_file(const struct strbuf *b, const char *path);
-/* The shortest %g form (15 to 17 digits) that reads back to v. */
-void post_fmt_double(double v, char *buf, size_t n);
+#include "text.h" /* struct strbuf, fmt_double */
 
 /* The digits of a value dfsph-post stores and prints (the rule and its reasons:
  * post_util.c, post_round). */
@@ -230,7 +217,7 @@ int post_db_write(struct sqlite3 *db, const struct post_study *st, char *msg, si
 struct table {
     int ncol, nrow;
     char **col;
-    char **cell;  /* text of each value (numbers: post_fmt_double) */
+    char **cell;  /* text of each value (numbers: fmt_double) */
     int *is_num;  /* per cell: 1 if numeric */
 };
 int post_db_table2(struct sqlite3 *db, struct table *t, char *msg, size_t n);

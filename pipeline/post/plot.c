@@ -388,13 +388,13 @@ static void fig_vs_x(struct plot_ctx *x, int which)
             char se[128] = "", va[32], vb[32], vr[32];
             if (isfinite(pf->se_a)) {
                 char sa[32], sb[32];
-                post_fmt_double(pf->se_a, sa, sizeof sa);
-                post_fmt_double(pf->se_b, sb, sizeof sb);
+                fmt_double(pf->se_a, sa, sizeof sa);
+                fmt_double(pf->se_b, sb, sizeof sb);
                 snprintf(se, sizeof se, " (se %s, %s)", sa, sb);
             }
-            post_fmt_double(pf->a, va, sizeof va);
-            post_fmt_double(pf->b, vb, sizeof vb);
-            post_fmt_double(pf->r2, vr, sizeof vr);
+            fmt_double(pf->a, va, sizeof va);
+            fmt_double(pf->b, vb, sizeof vb);
+            fmt_double(pf->r2, vr, sizeof vr);
             sb_printf(&plots, "%s(x > 0 ? %s * x**%s : 1/0) with lines lw %s dt %d lc rgb '%s' title "
                               "'fit %s: a = %s, b = %s%s, R^2 = %s, n = %d'",
                       blocks ? ", \\\n    " : "", va, vb, isfinite(pf->theta) ? "1" : "2",

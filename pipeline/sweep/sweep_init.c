@@ -68,9 +68,9 @@ static void print_case_line(const struct study_case *c)
 {
     char th[32] = "-", hc[32] = "-";
     if (c->has_theta)
-        fmt_real(c->theta_deg, th, sizeof th);
+        fmt_double(c->theta_deg, th, sizeof th);
     if (c->has_hc)
-        fmt_real(c->hc_m, hc, sizeof hc);
+        fmt_double(c->hc_m, hc, sizeof hc);
     printf("%-12s %-9s %-7s %-7s", c->id, th, hc, c->kind ? c->kind : "-");
     for (int i = 0; i < c->n_set; i++)
         printf(" %s", c->set[i]);
@@ -115,7 +115,7 @@ static int config_end_time(const char *text, double *v)
 /* The first lines of a solver's message, without trailing newlines. */
 static char *first_lines(const char *text, int max_lines)
 {
-    struct sbuf b = {0};
+    struct strbuf b = {0};
     int lines = 0;
     for (const char *p = text; *p && lines < max_lines;) {
         size_t len = strcspn(p, "\n");
@@ -412,7 +412,7 @@ int sweep_init(const struct sweep_opts *o, const char *arg, const char *preset_a
 
     /* one transaction: read what the database holds now, check, write */
     if (!d) {
-        if (mkdir_p(o->results) != 0) {
+        if (file_mkdir_p(o->results) != 0) {
             fprintf(stderr, "dfsph-sweep: cannot create %s: %s\n", o->results, strerror(errno));
             rc = SWEEP_EXIT_RUNTIME;
             goto out;
@@ -494,7 +494,7 @@ int sweep_init(const struct sweep_opts *o, const char *arg, const char *preset_a
         goto db_fail;
     }
     int n_new = 0, n_same = 0, n_updated = 0, n_reset = 0, n_refused = 0, n_relabel = 0, n_restated = 0;
-    struct sbuf moved_report = {0};
+    struct strbuf moved_report = {0};
     for (int i = 0; i < n; i++) {
         struct existing *x = NULL;
         for (int k = 0; k < n_ex && !x; k++)
@@ -537,9 +537,9 @@ int sweep_init(const struct sweep_opts *o, const char *arg, const char *preset_a
                 goto db_fail;
             }
             if (moved[0])
-                sb_addf(&moved_report, "  %s: reset; its run directory is now %s\n", x->id, moved);
+                sb_printf(&moved_report, "  %s: reset; its run directory is now %s\n", x->id, moved);
             else
-                sb_addf(&moved_report, "  %s: reset\n", x->id);
+                sb_printf(&moved_report, "  %s: reset\n", x->id);
             n_reset++;
         } else {
             n_updated++;
@@ -547,14 +547,14 @@ int sweep_init(const struct sweep_opts *o, const char *arg, const char *preset_a
         if (write_case(d, &res[i], i, preset, x->run_dir, 0))
             goto db_fail;
     }
-    struct sbuf removed = {0};
+    struct strbuf removed = {0};
     int n_removed = 0;
     for (int k = 0; k < n_ex; k++)
         if (!ex[k].matched) {
             if (ex[k].in_study &&
                 db_exec(d, "UPDATE cases SET in_study = 0, updated_at = ? WHERE id = ?", "tt", now, ex[k].id))
                 goto db_fail;
-            sb_addf(&removed, " %s (%s)", ex[k].id, ex[k].status);
+            sb_printf(&removed, " %s (%s)", ex[k].id, ex[k].status);
             n_removed++;
         }
     if (db_commit(d) || db_checkpoint(d))

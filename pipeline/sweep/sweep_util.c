@@ -36,50 +36,6 @@ char *xstrdup(const char *s)
     return d;
 }
 
-void sb_add(struct sbuf *b, const char *text)
-{
-    size_t n = strlen(text);
-    if (b->len + n + 1 > b->cap) {
-        b->cap = (b->len + n + 1) * 2;
-        b->s = xrealloc(b->s, b->cap);
-    }
-    memcpy(b->s + b->len, text, n + 1);
-    b->len += n;
-}
-
-void sb_addf(struct sbuf *b, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    if (n < 0)
-        return;
-    char *tmp = xrealloc(NULL, (size_t)n + 1);
-    va_start(ap, fmt);
-    vsnprintf(tmp, (size_t)n + 1, fmt, ap);
-    va_end(ap);
-    sb_add(b, tmp);
-    free(tmp);
-}
-
-char *sb_take(struct sbuf *b)
-{
-    char *s = b->s ? b->s : xstrdup("");
-    b->s = NULL;
-    b->len = b->cap = 0;
-    return s;
-}
-
-void fmt_real(double v, char *buf, size_t n)
-{
-    for (int prec = 1; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, v);
-        if (strtod(buf, NULL) == v)
-            return;
-    }
-}
-
 /* ------------------------------------------------------------ time */
 
 void iso_now(char *buf, size_t n)
@@ -258,7 +214,7 @@ int run_capture(char *const argv[], char **out, char **err, int *status)
     }
     close(po[1]);
     close(pe[1]);
-    struct sbuf b[2] = {{0}, {0}};
+    struct strbuf b[2] = {{0}, {0}};
     struct pollfd fds[2] = {{po[0], POLLIN, 0}, {pe[0], POLLIN, 0}};
     int open_fds = 2;
     while (open_fds > 0) {
@@ -364,41 +320,6 @@ int run_status_read(const char *run_dir, struct run_status *st)
 
 /* ------------------------------------------------------------ files */
 
-int mkdir_p(const char *dir)
-{
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s", dir);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
-        return -1;
-    return 0;
-}
-
-int write_file_atomic(const char *path, const char *text)
-{
-    char tmp[4300];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f)
-        return -1;
-    int rc = fputs(text, f) < 0 ? -1 : 0;
-    if (fflush(f) != 0 || fsync(fileno(f)) != 0)
-        rc = -1;
-    if (fclose(f) != 0)
-        rc = -1;
-    if (rc == 0 && rename(tmp, path) != 0)
-        rc = -1;
-    if (rc)
-        unlink(tmp);
-    return rc;
-}
-
 int append_line(const char *path, const char *line)
 {
     int fd = open(path, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
@@ -428,26 +349,3 @@ int path_exists(const char *path)
     return stat(path, &st) == 0;
 }
 
-char *read_file_from(const char *path, long long from, size_t max)
-{
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return NULL;
-    long long size = file_size(path);
-    if (size < 0)
-        size = 0;
-    if (from < 0 || from > size)
-        from = size;
-    if ((size_t)(size - from) > max)
-        from = size - (long long)max;
-    if (fseeko(f, (off_t)from, SEEK_SET) != 0) {
-        fclose(f);
-        return NULL;
-    }
-    size_t want = (size_t)(size - from);
-    char *buf = xrealloc(NULL, want + 1);
-    size_t got = fread(buf, 1, want, f);
-    buf[got] = '\0';
-    fclose(f);
-    return buf;
-}

@@ -95,8 +95,8 @@ static void finish_slot(struct driver *dr, struct slot *s, int wstatus)
         } else {
             outcome = "failed";
             char *lines = solver_error(s->log, s->log_from);
-            struct sbuf b = {0};
-            sb_addf(&b, "crashed: %s: %s", how, lines);
+            struct strbuf b = {0};
+            sb_printf(&b, "crashed: %s: %s", how, lines);
             free(lines);
             error = sb_take(&b);
         }
@@ -157,7 +157,7 @@ static void start(struct driver *dr, struct claim *c)
              "--log",
              c->id, c->attempt, dr->me.pid, dr->me.host, now, dr->o->solver, cfg, c->run_dir, threads);
     /* the configuration stored at init is what runs, whatever the scene file says now */
-    if (write_file_atomic(cfg, c->config) != 0 || append_line(log, line) != 0) {
+    if (file_write_atomic(cfg, c->config, strlen(c->config)) != 0 || append_line(log, line) != 0) {
         char msg[4600];
         snprintf(msg, sizeof msg, "dfsph-sweep: cannot write %s: %s", cfg, strerror(errno));
         fprintf(stderr, "%s\n", msg);

@@ -124,7 +124,7 @@ static int claim(struct driver *dr, struct claim *c)
         if (in_list(dr->leave, dr->n_leave, id))
             continue;
         int fd = -1;
-        if (mkdir_p(run_dir) == 0)
+        if (file_mkdir_p(run_dir) == 0)
             fd = rundir_lock(run_dir);
         if (fd < 0) {
             if (errno != EWOULDBLOCK && !in_list(dr->warned, dr->n_warned, id)) {
@@ -188,7 +188,7 @@ char *solver_error_text(const char *text)
 {
     static const char *const info[] = {"resuming from", "starting from t = 0", " steps, ", "writing a checkpoint",
                                        "nothing to do", NULL};
-    struct sbuf b = {0};
+    struct strbuf b = {0};
     int lines = 0;
     const char *last[3] = {NULL, NULL, NULL};
     size_t last_len[3] = {0, 0, 0};
@@ -202,7 +202,7 @@ char *solver_error_text(const char *text)
         if (len > 0 && strncmp(p, "dfsph-solve: ", 13) == 0 && !is_info && lines < 2) {
             if (b.len)
                 sb_add(&b, " | ");
-            sb_addf(&b, "%.*s", (int)len, p);
+            sb_printf(&b, "%.*s", (int)len, p);
             lines++;
         }
         if (len > 0 && strncmp(p, "=== dfsph-sweep", 15) != 0) {
@@ -220,7 +220,7 @@ char *solver_error_text(const char *text)
             if (last[k]) {
                 if (b.len)
                     sb_add(&b, " | ");
-                sb_addf(&b, "%.*s", (int)last_len[k], last[k]);
+                sb_printf(&b, "%.*s", (int)last_len[k], last[k]);
             }
     char *msg = sb_take(&b);
     if (strlen(msg) > 1000)

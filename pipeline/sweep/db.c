@@ -115,9 +115,9 @@ int db_open(const char *path, int create, struct db **out)
     sqlite3_finalize(st);
     if (db_commit(d) != 0)
         goto fail_quiet;
-    if (version != DB_SCHEMA_VERSION) {
+    if (version != STUDY_DB_SCHEMA_VERSION) {
         snprintf(d->err, sizeof d->err, "%s: schema version %d; this dfsph-sweep knows version %d", path, version,
-                 DB_SCHEMA_VERSION);
+                 STUDY_DB_SCHEMA_VERSION);
         goto fail_quiet;
     }
     return 0;

@@ -28,7 +28,7 @@ static void num(struct strbuf *b, double v, int digits)
 static const char *fmt_val(double v, char *t, size_t n)
 {
     if (isfinite(v))
-        post_fmt_double(v, t, n);
+        fmt_double(v, t, n);
     else
         snprintf(t, n, "-");
     return t;
@@ -333,7 +333,7 @@ int post_report_write(const struct post_study *st, const struct table *t2, const
               "Debris Flows, Lecture Notes in Earth Sciences 64, Springer; Armanini, Larcher & Odorizzi (2011), "
               "*Dynamic impact of a debris flow front against a vertical wall*; Hákonardóttir (2004), PhD thesis, "
               "Univ. of Bristol (normal shocks travelling upstream from catching dams). Solved by bisection.\n\n"
-              "The equations are derived in `pipeline/metrics.h` from the balances named, and tested where they are "
+              "The equations are derived in `pipeline/post/metrics.h` from the balances named, and tested where they are "
               "known in closed form; that these are the balances the cited works use was checked against their "
               "abstracts (their full texts were not available). The database table `jump_models` has all four per "
               "closed dam (formula, source, Hj/h).\n\n",

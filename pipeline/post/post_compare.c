@@ -130,10 +130,10 @@ int post_compare(const char *a_path, const char *b_path, const char *out_dir, in
             double d = post_round(b - a, post_metric_digits(ta.col[ja]));
             double rel = isfinite(d) && a != 0 ? post_round(100 * (b - a) / fabs(a), POST_SIG2) : NAN;
             char sa[32], sb[32], sd[32], sr[32];
-            post_fmt_double(a, sa, sizeof sa);
-            post_fmt_double(b, sb, sizeof sb);
-            post_fmt_double(d, sd, sizeof sd);
-            post_fmt_double(rel, sr, sizeof sr);
+            fmt_double(a, sa, sizeof sa);
+            fmt_double(b, sb, sizeof sb);
+            fmt_double(d, sd, sizeof sd);
+            fmt_double(rel, sr, sizeof sr);
             sb_printf(&csv, "%s,%s,%s,%s,%s,%s\n", id, ta.col[ja], isfinite(a) ? sa : "", isfinite(b) ? sb : "",
                       isfinite(d) ? sd : "", isfinite(rel) ? sr : "");
             if (!isfinite(a) && !isfinite(b))

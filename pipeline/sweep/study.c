@@ -185,7 +185,7 @@ static int scalar_value(struct parse *p, const config_setting_t *v, const char *
         lv->value_plain = xstrdup(buf);
         return 0;
     case CONFIG_TYPE_FLOAT:
-        fmt_real(config_setting_get_float(v), buf, sizeof buf);
+        fmt_double(config_setting_get_float(v), buf, sizeof buf);
         lv->has_num = 1;
         lv->num = config_setting_get_float(v);
         lv->value_text = xstrdup(buf);
@@ -197,7 +197,7 @@ static int scalar_value(struct parse *p, const config_setting_t *v, const char *
         return 0;
     case CONFIG_TYPE_STRING: {
         const char *s = config_setting_get_string(v);
-        struct sbuf b = {0};
+        struct strbuf b = {0};
         sb_add(&b, "\"");
         for (const char *c = s; *c; c++) {
             char one[3] = {*c, 0, 0};
@@ -220,7 +220,7 @@ static int scalar_value(struct parse *p, const config_setting_t *v, const char *
 /* The label template: "{}" stands for the value. */
 static char *expand_label(const char *tmpl, const char *value)
 {
-    struct sbuf b = {0};
+    struct strbuf b = {0};
     for (const char *c = tmpl; *c;) {
         if (c[0] == '{' && c[1] == '}') {
             sb_add(&b, value);
@@ -640,9 +640,9 @@ void study_cases_free(struct study_case *c, int n)
 
 char *study_case_overrides(const struct study_case *c)
 {
-    struct sbuf b = {0};
+    struct strbuf b = {0};
     for (int i = 0; i < c->n_set; i++)
-        sb_addf(&b, "%s\n", c->set[i]);
+        sb_printf(&b, "%s\n", c->set[i]);
     return sb_take(&b);
 }
 
@@ -687,7 +687,7 @@ int study_expand(const struct study *s, const char *preset, struct study_case **
         }
         struct study_case *cs = &c[nc];
         memset(cs, 0, sizeof *cs);
-        struct sbuf id = {0}, axes = {0};
+        struct strbuf id = {0}, axes = {0};
         add_set(cs, s->set, s->n_set);
         if (ps)
             add_set(cs, ps->set, ps->n_set);
@@ -699,7 +699,7 @@ int study_expand(const struct study *s, const char *preset, struct study_case **
                     sb_add(&id, s->separator);
                 sb_add(&id, lv->label);
             }
-            sb_addf(&axes, "%s=%s\n", ax->name, lv->value_plain ? lv->value_plain : lv->label);
+            sb_printf(&axes, "%s=%s\n", ax->name, lv->value_plain ? lv->value_plain : lv->label);
             if (lv->value_text) {
                 char *ov = xrealloc(NULL, strlen(ax->key) + strlen(lv->value_text) + 2);
                 sprintf(ov, "%s=%s", ax->key, lv->value_text);

@@ -4,7 +4,7 @@
  * Nothing here reads a file or a database: every function takes time series
  * (t[i], y[i], i = 0..n-1, t increasing, SI units) and returns numbers, so that each
  * metric can be tested on synthetic series with known answers (tests/test_metrics.c).
- * dfsph-post (post.c) feeds them the monitor series of the runs (docs/files.md).
+ * dfsph-post (post_compute.c) feeds them the monitor series of the runs (docs/files.md).
  *
  * Units: t s, h m, u m/s, Q m^2/s, Ek J/m, masses kg/m, g m/s^2, angles degrees.
  *

@@ -135,7 +135,7 @@ struct post_gci {
     double dx_fine, ratio, f1, f2, f3, order_p, f_extrap, gci_rel, safety; /* NAN = NULL */
 };
 struct post_band {
-    int case_idx, gci_idx;   /* into post_study.c and post_unc.gci */
+    int case_idx, gci_idx;   /* into post_study's c[] and post_unc's gci[] */
     const char *metric;      /* a name of post_metric_names */
     double value, band, band_rel, dx;
 };

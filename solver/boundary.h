@@ -20,10 +20,9 @@
  *
  * Why two ghost velocities: with the no-slip mirror -u_I also in the continuity
  * equation, the reversed tangential velocity adds a spurious divergence along a
- * wall. Measured on the hydrostatic tank (dx = 1 cm, t = 2 s): max speed 0.10 m/s
- * and growing with -u_I everywhere, 0.014 m/s with the impermeable mirror in the
- * continuity equation. No-slip belongs to the viscous stress only (as in Marrone
- * et al. 2011 and Adami, Hu & Adams 2012, J. Comput. Phys. 231, 7057).
+ * wall, and the hydrostatic tank does not come to rest (docs/validation.md, "Design
+ * choices measured on the tank"). No-slip belongs to the viscous stress only (as in
+ * Marrone et al. 2011 and Adami, Hu & Adams 2012, J. Comput. Phys. 231, 7057).
  *
  * When det M (relative to its value on a full lattice) is below numerics.mls_min_det
  * (too few or lopsided fluid neighbours around I), the zeroth-order Shepard
@@ -32,10 +31,10 @@
  * the support around I, the rest counts as "no fluid" (P = p0, u = 0), so the
  * values go continuously to those of the no-fluid case (P_G = p0, u_G = 0).
  * Why: with the plain Shepard normalisation, ghosts in a side wall above the free
- * surface took the mean pressure of the fluid below (~100 Pa in the hydrostatic
- * tank, dx = 1 cm) where there is air, and pushed the corner fluid; the tank's
- * corner creep (mu = 100 Pa s, t = 1 s) fell from 0.92 mm/s to 0.56 mm/s with
- * this normalisation and mls_min_det = 1e-4 (1e-2 before).
+ * surface took the mean pressure of the fluid below where there is air, and pushed
+ * the corner fluid; this normalisation, with mls_min_det = 1e-4, reduced the
+ * hydrostatic tank's corner creep (docs/validation.md, "Design choices measured on
+ * the tank").
  *
  * References: Marrone, S. et al. (2011) "delta-SPH model for simulating violent
  * impact flows", CMAME 200, 1526-1542 (fixed ghost particles with MLS mirror

@@ -30,8 +30,9 @@
  *   numerics.viscous_merge (split integrators): the last viscous half of a step and
  *         the first of the next done as one RKL2 sub-step over (dt_n + dt_{n+1})/2:
  *         the same splitting, ~0.71x the RKL2 stages (s ~ sqrt(tau lambda)); measured:
- *         twice the RKL2 error of a viscous start-up at the same dt (test
- *         viscous_startup) and a narrower time-step margin with the leapfrog.
+ *         a larger RKL2 error of a viscous start-up at the same dt (test
+ *         viscous_startup; docs/validation.md, Closed-form solutions) and a narrower
+ *         time-step margin with the leapfrog (docs/performance.md, Time-step constants).
  *
  *   numerics.viscous_sts (split integrators): the viscous sub-step by RKL2 (second
  *         order, the default) or RKL1 (first order, twice the reach per stage, ~0.7x

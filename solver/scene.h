@@ -8,8 +8,9 @@
  * rho = rho0 exp(|g_y| (y1 - y) / cs^2), which differs from rho0 |g_y| (y1 - y) by
  * O(P/(rho0 cs^2)) ~ 1e-3; and the mass is m = rho dx^2, so that every volume is
  * dx^2 at t = 0. With m = rho0 dx^2 and P = rho0 g (H - y) the lattice is not the
- * discrete equilibrium: the hydrostatic tank then starts with a force imbalance of
- * 1-2 % of g (measured) that rings for seconds. The total mass differs from
+ * discrete equilibrium: the hydrostatic tank then starts with a force imbalance that
+ * rings for seconds (docs/validation.md, "Design choices measured on the tank").
+ * The total mass differs from
  * rho0 x area by the same ~1e-3.
  *
  * Ghosts (model.md §3.8): the lattice points inside a solid whose distance to the

@@ -43,8 +43,9 @@ struct visc_matrix {
  * (rates pass, velocity divergence, viscous matrix build; sph.c). Row i (fluid
  * particle i) lives in its neighbour-list slots: ghosts [nl_fluid.start[i], mid[i]),
  * fluid [mid[i], end[i]). Why: those loops recomputed the distance, the square root
- * and the kernel of every list entry, 31 % of which (skin 0.4 h) lie beyond 2h; the
- * values are the same bits, so results are unchanged. Valid while version equals
+ * and the kernel of every list entry, of which a fraction 1 - (2h / rc)^2 lies beyond
+ * 2h (about 31 % with the skin of 0.4 h); the values are the same bits, so results
+ * are unchanged. Valid while version equals
  * state_version; after a wall clamp only the rows holding a moved particle are
  * recomputed (struct moved_set). */
 struct pair_cache {
@@ -61,7 +62,7 @@ struct pair_cache {
  * was computed at version `from` and depends on positions (the pair cache, the ghost
  * MLS rows) is then brought to `to` by recomputing only what involves them.
  * Why: nearly every step of a flume run clamps a few film particles on the back
- * wall by ~1e-10 m (sim_step), which otherwise invalidates everything. */
+ * wall by a tiny depth (sim_step), which otherwise invalidates everything. */
 struct moved_set {
     int *idx;
     int n, cap;
@@ -164,18 +165,17 @@ void sim_free(struct sim *s);
  *
  * Wall clamp (numerics.wall_clamp): the ghost walls keep fluid out by pressure alone,
  * and at coarse resolution a strong suction at a sharp corner can pull a particle
- * through: in the quick test program (dx = 1 cm) 8 of 1000 particles of I25-H5 went
- * through the bed under the outlet at t = 0.9-1.0 s, where the jet past the barrier's
- * corner reached -16 kPa, stayed trapped among the ghosts and left the domain 3 s
- * later (a blow-up). After each step, a fluid particle found inside a solid box is
- * mirrored about the face nearest to it (the one it just crossed: a particle moves a
- * small fraction of dx per step) and the part of its velocity into the wall is removed (an inelastic
- * contact). The count of particles it moved is in timing.txt. Most of that count is
- * not flow through a wall: in I25-H2 at dx = 5 mm (RK4, t <= 1.1 s) 180,197 of 180,477
- * clamps were a few particles of the film left on the back wall, sitting on its face
- * (depth ~1e-10 m, moved back by as much every step; the ghosts' hydrostatic increment
- * is negative there, as gravity points away from that wall), 171 the bed, 109 the
- * barrier. */
+ * through: found in the quick test program (dx = 1 cm), where particles pulled through
+ * the bed under the outlet by the jet past the barrier's corner stayed trapped among
+ * the ghosts and later left the domain (a blow-up). After each step, a fluid particle
+ * found inside a solid box is mirrored about the face nearest to it (the one it just
+ * crossed: a particle moves a small fraction of dx per step) and the part of its
+ * velocity into the wall is removed (an inelastic contact). The count of particles it
+ * moved is in timing.txt. Most of that count is not flow through a wall but a few
+ * particles of the film left on the back wall, sitting on its face and moved back by
+ * as much every step (the ghosts' hydrostatic increment is negative there, as gravity
+ * points away from that wall). The cases, the counts and where the clamps act:
+ * docs/validation.md, "Walls that leak, and the wall clamp". */
 enum sim_status sim_step(struct sim *s, double t_stop);
 
 /* Equation of state, model.md §3.1. */

@@ -20,10 +20,10 @@
  *              numerics.surface_shift = zero: du_i = 0 for lambda < fs_lambda_surface, as
  *              model.md §3.6 writes it. Why the default departs from it: a sheet one to
  *              three particles thick is all surface, never shifted under that rule, and
- *              clumps (the water dam break's surge: 4.2 % of its particles within 0.5 dx;
- *              I35-H0's slope and dam-face films at the paper preset's dx = 2.5 mm:
- *              2.6 %; tangential: 0.25 % and 0.013 %, docs/validation.md, Stability
- *              map); the tangential part spreads the sheet without moving the surface.
+ *              clumps (the water dam break's surge, I35-H0's slope and dam-face films;
+ *              the fractions with either rule: docs/validation.md, Stability map, and
+ *              test surface_shift); the tangential part spreads the sheet without
+ *              moving the surface.
  *
  * Pass 2, sph_rates():
  *   drho_i/dt = -rho_i sum_j [(u_j + du_j) - (u_i + du_i)] . grad_i W_ij V_j
@@ -40,9 +40,9 @@
  *   Both approximate div(eta grad u) (the factor 2, resp. 2(d+2) = 8, gives the
  *   magnitude, model.md §3.3). The default is morris: on a lattice with h/dx = 2 its
  *   sum for u = (a y^2/2, 0) is 0.9992 a, the monaghan sum 0.959 a (a 4 % weaker
- *   viscosity; also on randomly perturbed lattices: 1.000 +- 0.007 vs 0.960 +- 0.008).
- *   The Poiseuille tests check the magnitude: monaghan's steady profile is 3 % fast
- *   at 40 particles across.
+ *   viscosity, also on randomly perturbed lattices). The Poiseuille tests check the
+ *   magnitude, and monaghan's steady profile runs fast (docs/validation.md,
+ *   Closed-form solutions).
  *
  * Pair cache (sim.h, struct pair_cache): pass 1 stores the pairs within 2h of each
  * particle and F(r_ij); pass 2, sph_velocity_divergence and sph_viscous_build read

@@ -205,8 +205,8 @@ static void start(struct driver *dr, struct claim *c)
         }
         fcntl(c->lock_fd, F_SETFD, 0); /* the solver holds the run directory's lock while it lives */
         /* runs share the cores with each other: OpenMP threads that spin at their
-         * barriers would steal the time the other runs need (a 2-thread run took 15x
-         * longer beside a busy core). Passive waiting, unless the user chose. */
+         * barriers would steal the time the other runs need (docs/performance.md,
+         * "Waiting threads"). Passive waiting, unless the user chose. */
         setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
         execv(argv[0], argv);
         dprintf(2, "dfsph-sweep: cannot execute %s: %s\n", argv[0], strerror(errno));

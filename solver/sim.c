@@ -236,7 +236,8 @@ static enum sim_status check_state(struct sim *s)
     const struct params *p = &s->par;
     /* the first offending particle in index order (a min reduction, exact): the
      * report does not depend on threads. Parallel because it runs every step, where
-     * a serial pass over the fluid was ~1 % of a 2-thread leapfrog step */
+     * a serial pass over the fluid showed in the 2-thread profile (docs/performance.md,
+     * change #24) */
     int first = INT_MAX;
 #pragma omp parallel for schedule(static) reduction(min : first)
     for (int i = pt->n_ghost; i < pt->n; i++)
@@ -276,7 +277,8 @@ static void wall_clamp(struct sim *s)
      * of a box into another was inside the first), so the serial passes below visit
      * the candidates alone, in index order: the same moves in the same order as
      * passes over every particle. The scan for them is the parallel part (the
-     * passes over all particles were ~1-2 % of a 2-thread leapfrog step). */
+     * passes over all particles showed in the 2-thread profile: docs/performance.md,
+     * change #24). */
     const int g = pt->n_ghost, nf = pt->n_fluid;
     if (nf > ms->cap_cand) {
         free(ms->cand);

@@ -556,11 +556,11 @@ void sph_viscous_build(struct sim *s)
     pairs_ensure(s);
     const struct pair_cache *pc = &s->pc;
     /* Rows are packed end to end: in the pair cache a row keeps the slots of its
-     * neighbour list, and with the skin 31 % of them lie beyond 2h and are unused.
-     * Packed, the matrix the sub-steps stream through ~10 times a step is that much
-     * smaller (with the skin of 0.8 h the viscous time was 1.75x that of 0.4 h, same
-     * applications: docs/performance.md #16). The entries and their order within a
-     * row are the cache's, so the sums are the same bits. */
+     * neighbour list, and with the skin a fraction 1 - (2h / rc)^2 of them (about 31 %
+     * at 0.4 h) lie beyond 2h and are unused. Packed, the matrix the sub-steps stream
+     * through at every viscous stage is that much smaller, which matters once it no
+     * longer fits the caches (a wider skin: docs/performance.md #16). The entries and
+     * their order within a row are the cache's, so the sums are the same bits. */
     size_t n = 0;
     for (int row = 0; row < nf; row++) {
         vm->start[row] = (int)n;

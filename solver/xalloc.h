@@ -33,9 +33,9 @@ static inline void *xcalloc(size_t n, size_t size)
  * Why: separate arrays above glibc's mmap threshold (128 KiB, ~16k particles) are
  * page-aligned, so element j of every array falls into one set of the 8-way L1 data
  * cache (4 KiB a way), and a loop reading more than 8 of them at one index (the rates
- * pass reads 9-12 per neighbour) evicts its own lines: 30 % of the rates pass's
- * loads missed L1 at 16k particles (cachegrind,
- * docs/performance.md #23). Up to 64 arrays have distinct offsets. out[k] gets
+ * pass reads 9-12 per neighbour) evicts its own lines (the L1 misses, measured with
+ * cachegrind before and after: docs/performance.md #23). Up to 64 arrays have
+ * distinct offsets. out[k] gets
  * array k of elems[k] elements; free the returned block with free().
  */
 #define XALLOC_PAGE 4096

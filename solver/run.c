@@ -367,6 +367,10 @@ int run_main(const struct run_opts *o)
     }
     for (int w = 0; w < par.n_warnings; w++)
         fprintf(stderr, "dfsph-solve: warning: %s\n", par.warnings[w]);
+    /* from here on every exit goes through `done`, which frees what was set up */
+    static struct sim sim; /* large; one per process */
+    struct sim *s = &sim;
+    int rc = EXIT_OK, sim_up = 0, mon_up = 0;
     struct run r;
     memset(&r, 0, sizeof r);
     r.o = o;
@@ -383,53 +387,47 @@ int run_main(const struct run_opts *o)
             fprintf(stderr, "dfsph-solve: %s: %s\n", path, msg);
         if (ok)
             fputs(r.config, stdout);
-        free(r.config);
-        free(r.physics);
-        return ok ? EXIT_OK : EXIT_INPUT;
+        rc = ok ? EXIT_OK : EXIT_INPUT;
+        goto done;
     }
 
     /* the output directory: never overwrite without --force */
     int ds = dir_state(o->out_dir);
     if (ds < 0) {
         fprintf(stderr, "dfsph-solve: --out %s: not a directory\n", o->out_dir);
-        free(r.config);
-        free(r.physics);
-        return EXIT_INPUT;
+        rc = EXIT_INPUT;
+        goto done;
     }
     if (ds > 0 && !o->force && !o->resume) {
         fprintf(stderr,
                 "dfsph-solve: --out %s: directory exists and is not empty; use --resume to continue the run in it "
                 "or --force to start over (its run files are replaced)\n",
                 o->out_dir);
-        free(r.config);
-        free(r.physics);
-        return EXIT_INPUT;
+        rc = EXIT_INPUT;
+        goto done;
     }
     if (o->resume && finished_run(o->out_dir, par.t_end, r.physics)) {
         fprintf(stderr, "dfsph-solve: %s has finished (t = %g s): nothing to do\n", o->out_dir, par.t_end);
-        free(r.config);
-        free(r.physics);
-        return EXIT_OK;
+        rc = EXIT_OK;
+        goto done;
     }
     if (file_mkdir_p(o->out_dir) != 0) {
         fprintf(stderr, "dfsph-solve: --out %s: cannot create: %s\n", o->out_dir, strerror(errno));
-        free(r.config);
-        free(r.physics);
-        return EXIT_RUNTIME;
+        rc = EXIT_RUNTIME;
+        goto done;
     }
     if (o->threads > 0)
         omp_set_num_threads(o->threads);
 
-    static struct sim sim; /* large; one per process */
-    struct sim *s = &sim;
     r.s = s;
     if (sim_init(s, &par, msg, sizeof msg)) {
         fprintf(stderr, "dfsph-solve: %s: %s\n", path, msg);
-        free(r.config);
-        free(r.physics);
-        return EXIT_INPUT;
+        rc = EXIT_INPUT;
+        goto done;
     }
+    sim_up = 1;
     monitor_init(&r.mon, s);
+    mon_up = 1;
 
     int resumed = 0;
     if (o->resume && ds > 0) {
@@ -437,11 +435,8 @@ int run_main(const struct run_opts *o)
             checkpoint_resume(o->out_dir, s, &r.mon, &r.out, r.physics, o->force_config, msg, sizeof msg);
         if (cr == CKPT_MISMATCH) {
             fprintf(stderr, "dfsph-solve: --resume: checkpoint %s; use --force to resume from it anyway\n", msg);
-            monitor_free(&r.mon);
-            sim_free(s);
-            free(r.config);
-            free(r.physics);
-            return EXIT_INPUT;
+            rc = EXIT_INPUT;
+            goto done;
         }
         if (cr == CKPT_LOADED) {
             resumed = 1;
@@ -453,11 +448,15 @@ int run_main(const struct run_opts *o)
             monitor_free(&r.mon);
             run_outputs_free(&r.out);
             sim_free(s);
+            sim_up = mon_up = 0;
             if (sim_init(s, &par, msg, sizeof msg)) {
                 fprintf(stderr, "dfsph-solve: %s: %s\n", path, msg);
-                return EXIT_INPUT;
+                rc = EXIT_INPUT;
+                goto done;
             }
+            sim_up = 1;
             monitor_init(&r.mon, s);
+            mon_up = 1;
         }
     }
     if (!resumed && ds > 0)
@@ -467,11 +466,8 @@ int run_main(const struct run_opts *o)
     snprintf(file, sizeof file, "%s/config.resolved.cfg", o->out_dir);
     if (file_write_atomic(file, r.config, strlen(r.config)) != 0) {
         fprintf(stderr, "dfsph-solve: cannot write %s: %s\n", file, strerror(errno));
-        monitor_free(&r.mon);
-        sim_free(s);
-        free(r.config);
-        free(r.physics);
-        return EXIT_RUNTIME;
+        rc = EXIT_RUNTIME;
+        goto done;
     }
     /* what runs, in one line: enough to tell a log's run from another's */
     if (!o->quiet)
@@ -492,7 +488,6 @@ int run_main(const struct run_opts *o)
 
     struct progress pr = {o->progress < 0 ? isatty(2) : o->progress, wall_time(), 0.0, s->t, s->step};
     write_status(&r, "running", resumed ? "resumed" : "started");
-    int rc = EXIT_OK;
     for (;;) {
         if (par.output_interval > 0 && s->t >= r.out.next_snap * par.output_interval - 1e-12 &&
             write_snapshot(&r) != 0) {
@@ -578,10 +573,13 @@ int run_main(const struct run_opts *o)
                  : rc == EXIT_BLOWUP      ? "blowup"
                                           : "failed",
                  rc == EXIT_BLOWUP ? s->status_msg : r.settled ? "settled" : "");
-    monitor_free(&r.mon);
+done:
+    if (mon_up)
+        monitor_free(&r.mon);
     run_outputs_free(&r.out);
+    if (sim_up)
+        sim_free(s);
     free(r.config);
     free(r.physics);
-    sim_free(s);
     return rc;
 }

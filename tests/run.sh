@@ -22,6 +22,9 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 solve() { "$SOLVE" "$@" --quiet; }
+# is_num VALUE: VALUE is a finite decimal number (a value parsed from a program's output:
+# empty, text, nan or inf means the output changed, and awk would compare it as a string)
+is_num() { [[ $1 =~ ^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$ ]]; }
 # the --set options of an integrator name; leapfrog_merge: leapfrog_rkl2 with numerics.viscous_merge
 integrator_opts() {
     if [ "$1" = leapfrog_merge ]; then echo "--set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_merge=true"
@@ -132,7 +135,8 @@ t_surface_shift() {
         line=$("$TESTBIN/run_quality" "$OUT/surface_shift_$m/final.h5") || return 1
         cf=$(echo "$line" | awk '{ for (i = 1; i < NF; i++) if ($i == "clumped") print $(i + 1) }')
         echo "  surface_shift = $m: clumped fraction $cf ($line)"
-        [ "$m" = tangential ] && ! awk -v c="$cf" 'BEGIN { exit !(c < 0.01) }' && { echo "  above 0.01  FAIL"; rc=1; }
+        if ! is_num "$cf"; then echo "  no clumped fraction in run_quality's line  FAIL"; rc=1
+        elif [ "$m" = tangential ] && ! awk -v c="$cf" 'BEGIN { exit !(c < 0.01) }'; then echo "  above 0.01  FAIL"; rc=1; fi
     done
     return $rc
 }
@@ -302,7 +306,10 @@ t_clamp_partial() {
         rows=$(awk '$1 == "pair_rows_refreshed" { print $2 }' "$t")
         grows=$(awk '$1 == "ghost_rows_refreshed" { print $2 }' "$t")
         local what="$clamps clamps, $rows pair rows and $grows ghost rows recomputed"
-        if [ "${rows:-0}" -le 0 ] || [ "${grows:-0}" -le 0 ]; then
+        if ! [[ $rows =~ ^[0-9]+$ && $grows =~ ^[0-9]+$ ]]; then
+            echo "  $integ: pair_rows_refreshed or ghost_rows_refreshed in timing.txt not a count: $what  FAIL"
+            rc=1
+        elif [ "$rows" -le 0 ] || [ "$grows" -le 0 ]; then
             echo "  $integ: $what: a partial update never ran, the test checks nothing  FAIL"
             rc=1
         elif h5diff -q "$OUT/partial_${integ}/final.h5" "$OUT/partial_${integ}_off/final.h5" /particles /particles; then

@@ -12,8 +12,11 @@
 set -u
 cd "$(dirname "$0")/.."
 fail=0
+# a finite decimal number (awk's m == m + 0 takes "nan" and "-nan" for numbers, and
+# -nan <= t holds in mawk: rel of two empty values gives -nan)
+NUM='^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'
 check() { # check NAME MEASURED TOLERANCE (|measured| <= tolerance)
-    if awk -v m="$2" -v t="$3" 'BEGIN { exit !(m == m + 0 && (m < 0 ? -m : m) <= t) }'; then
+    if [[ $2 =~ $NUM ]] && awk -v m="$2" -v t="$3" 'BEGIN { exit !((m < 0 ? -m : m) <= t) }'; then
         printf '  %-60s %12.4g  (tolerance %g)  ok\n' "$1" "$2" "$3"
     else
         printf '  %-60s %12s  (tolerance %g)  FAIL\n' "$1" "$2" "$3"; fail=1
@@ -47,7 +50,9 @@ awk -v metrics="m" -f scripts/gci.awk /tmp/gci.$$.in >/tmp/gci.$$.csv
 field() { awk -F, -v k="$1" -v c="$2" '$2 == k { print $c }' /tmp/gci.$$.csv; }
 for spec in "closed 0.43 5.0 1.5" "free 2.0 -40.0 1.0" "open 1.0 2000.0 3.0"; do
     set -- $spec
-    f1=$(field "$1" 6); true_rel=$(awk -v f1="$f1" -v f0="$2" 'BEGIN { e = (f1 - f0) / f1; printf "%.17g", (e < 0 ? -e : e) }')
+    f1=$(field "$1" 6)
+    [[ $f1 =~ $NUM ]] || { echo "  $1: no f1 in gci.awk's row ('$f1')  FAIL"; fail=1; }
+    true_rel=$(awk -v f1="$f1" -v f0="$2" 'BEGIN { e = (f1 - f0) / f1; printf "%.17g", (e < 0 ? -e : e) }')
     check "$1 (p = $4): observed order - $4" "$(awk -v p="$(field "$1" 10)" -v q="$4" 'BEGIN { print p - q }')" 1e-6
     check "$1: Richardson value - f0, relative" "$(rel "$(field "$1" 11)" "$2")" 1e-6
     [ "$(field "$1" 9)" = monotone ] || { echo "  $1: not classified monotone  FAIL"; fail=1; }

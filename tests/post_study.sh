@@ -27,8 +27,11 @@ mkdir -p "$OUT"
 fail=0
 
 # near WHAT MEASURED EXPECTED TOL: |measured - expected| <= tol
+# (both must be finite decimal numbers: an empty or textual value is a missing one)
+NUM='^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'
 near() {
-    if awk -v a="$2" -v b="$3" -v t="$4" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && d <= t) }'; then
+    if [[ $2 =~ $NUM && $3 =~ $NUM ]] &&
+        awk -v a="$2" -v b="$3" -v t="$4" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; then
         pass "$1: $2 (expected $3, tolerance $4)"
     else
         flunk "$1: $2 (expected $3, tolerance $4)"
@@ -177,7 +180,7 @@ study() {
     near "open dam: Hc/h_max" "$x" "$(awk -v h="$h" 'BEGIN { printf "%.15g", 0.02 / h }')" 1e-12
     local re
     re=$(q "SELECT re_pct FROM metrics WHERE case_id = 'I25-H2'")
-    if awk -v r="$re" 'BEGIN { exit !(r > 0 && r < 100) }'; then pass "open dam: 0 < RE = $re < 100"; else flunk "open dam: RE = $re"; fi
+    if [[ $re =~ $NUM ]] && awk -v r="$re" 'BEGIN { exit !(r > 0 && r < 100) }'; then pass "open dam: 0 < RE = $re < 100"; else flunk "open dam: RE = $re"; fi
     expect "fit over two open dams: n, exact" "$(q "SELECT n || ' ' || round(r2, 9) FROM fits WHERE scope = 'all'")" "2 1.0"
     expect "fit: points" "$(q "SELECT count(*) FROM fit_values WHERE scope = 'all'")" 2
     expect "jump models of the closed dam" "$(q "SELECT group_concat(model) FROM jump_models WHERE case_id = 'I25-H0'")" \

@@ -145,8 +145,9 @@ expect "rows of table uncertainty" "$(wc -l <"$S/measured")" $NB
 expect "rows matched with the expected ones" "$(wc -l <"$S/joined")" $NB
 # relative difference of value, band, band_rel (zero bands exactly zero)
 worst=$(awk 'function rd(a, b) { d = a - b; if (d < 0) d = -d; s = (a < 0 ? -a : a); return s > 0 ? d / s : d }
-    { for (j = 0; j < 3; j++) { e = rd($(2 + j), $(5 + j)); if (e > w) w = e } } END { printf "%.3g", w + 0 }' "$S/joined")
-if awk -v w="$worst" 'BEGIN { exit !(w <= 1e-12) }'; then pass "value, band, band_rel: worst relative difference $worst (tolerance 1e-12)"
+    { for (j = 0; j < 3; j++) { e = rd($(2 + j), $(5 + j)); if (e > w) w = e } } END { if (NR) printf "%.3g", w + 0 }' "$S/joined")
+NUM='^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'  # a finite number: empty means no rows compared
+if [[ $worst =~ $NUM ]] && awk -v w="$worst" 'BEGIN { exit !(w <= 1e-12) }'; then pass "value, band, band_rel: worst relative difference $worst (tolerance 1e-12)"
 else flunk "value, band, band_rel: worst relative difference $worst (tolerance 1e-12)"; fi
 expect "dx_case_m of each row" "$(awk '{ print $1 "=" $6 }' "$S/measured" | sort -u | tr '\n' ' ')" \
     "I25-H0=0.015 I25-H2=0.01 I25=0.02 "
@@ -183,7 +184,8 @@ ncsv=0
 while read -r id m v b rel; do
     col=$(tr ',' '\n' <<<"$hdr" | grep -nx "${m}_band" | cut -d: -f1)
     got=$(awk -F, -v id="$id" -v c="${col:-0}" '$1 == id { print $c }' "$S/results/unc/table2.csv")
-    if awk -v a="$got" -v b="$b" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && d <= 1e-12 * (b < 0 ? -b : b)) }'; then
+    if [[ $got =~ $NUM && $b =~ $NUM ]] &&
+        awk -v a="$got" -v b="$b" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-12 * (b < 0 ? -b : b)) }'; then
         ncsv=$((ncsv + 1))
     else flunk "table2.csv: $id ${m}_band = '$got' (expected $b)"; fi
 done <"$S/expected"

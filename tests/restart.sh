@@ -39,6 +39,13 @@ same_as_reference() {
 }
 
 checkpoints() { ls "$1"/checkpoint_*.h5 2>/dev/null | sort; }
+# all_valid DIR: DIR holds at least one checkpoint, and check_checkpoint finds every one valid
+# (a glob that matched nothing must fail, not pass as "all of none valid")
+all_valid() {
+    local cps; mapfile -t cps < <(checkpoints "$1")
+    [ ${#cps[@]} -gt 0 ] || { echo "  no checkpoint in $1  FAIL"; return 1; }
+    "$TESTBIN/check_checkpoint" "${cps[@]}"
+}
 
 # run the case in the background, signal it `delay` seconds after it wrote n new
 # checkpoints (progress, not wall time alone: the same test runs on fast and slow
@@ -114,7 +121,8 @@ damaged)
     for how in truncate bitflip; do
         d="$W/damaged_$how"; rm -rf "$d" "$d.log"
         "$SOLVE" "${CASE[@]}" --out "$d" --set time.end=0.2 2>>"$d.log"  # stops at 0.2 s with checkpoints
-        newest=$(ls "$d"/checkpoint_*.h5 | tail -n1)
+        newest=$(checkpoints "$d" | tail -n1)
+        [ -n "$newest" ] || { echo "  the run to 0.2 s left no checkpoint  FAIL"; fail=1; continue; }
         rm -f "$d/final.h5"    # not finished: the resume must use a checkpoint
         if [ $how = truncate ]; then
             truncate -s $(( $(stat -c %s "$newest") / 2 )) "$newest"
@@ -169,7 +177,7 @@ diskfull)
     out=$(DFSPH_FAULT=checkpoint:4 "$SOLVE" "${CASE[@]}" --out "$d" 2>&1); st=$?
     echo "  4th checkpoint write fails -> exit $st: $(echo "$out" | grep -m1 checkpoint | cut -c1-160)"
     [ $st -eq 1 ] || fail=1
-    "$TESTBIN/check_checkpoint" "$d"/checkpoint_*.h5 || fail=1
+    all_valid "$d" || fail=1
     ls "$d"/*.tmp >/dev/null 2>&1 && { echo "  temporary file left behind  FAIL"; fail=1; }
     out=$(DFSPH_FAULT=monitors:2 "$SOLVE" "${CASE[@]}" --out "$d" --resume 2>&1); st=$?
     echo "  monitors.h5 write fails -> exit $st: $(echo "$out" | grep -m1 monitors | cut -c1-160)"
@@ -182,7 +190,7 @@ diskfull)
         out=$("$SOLVE" "${CASE[@]}" --out "$m/run" --set output.interval=0 2>&1); st=$?
         echo "  400 kB tmpfs -> exit $st: $(echo "$out" | grep -m1 -i "cannot" | cut -c1-160)"
         [ $st -eq 1 ] || fail=1
-        "$TESTBIN/check_checkpoint" "$m"/run/checkpoint_*.h5 || fail=1
+        all_valid "$m/run" || fail=1
         umount "$m"
     else
         echo "  (no tmpfs mount on this machine: the full-disk case is covered by the injected failures only)"

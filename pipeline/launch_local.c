@@ -156,15 +156,20 @@ static void start(struct driver *dr, struct claim *c)
              "=== dfsph-sweep: case %s attempt %d (driver pid %ld on %s, %s): %s %s --out %s --resume --threads %s "
              "--log",
              c->id, c->attempt, dr->me.pid, dr->me.host, now, dr->o->solver, cfg, c->run_dir, threads);
-    /* the configuration stored at init is what runs, whatever the scene file says now */
-    if (write_file_atomic(cfg, c->config) != 0 || append_line(log, line) != 0) {
+    /* the configuration stored at init is what runs, whatever the scene file says now.
+     * A file that cannot be written (a full disk) is no fault of the case: it is left
+     * interrupted, for the next run, and this driver starts no more (the Slurm
+     * launcher's submit_failed does the same) and exits 1. */
+    const char *unwritten = write_file_atomic(cfg, c->config) != 0 ? cfg : append_line(log, line) != 0 ? log : NULL;
+    if (unwritten) {
         char msg[4600];
-        snprintf(msg, sizeof msg, "dfsph-sweep: cannot write %s: %s", cfg, strerror(errno));
+        snprintf(msg, sizeof msg, "dfsph-sweep: cannot write %s: %s", unwritten, strerror(errno));
         fprintf(stderr, "%s\n", msg);
         close(c->lock_fd);
-        if (record_end(dr->db, c->id, c->attempt, "failed", 0, 0, msg, 0.0, 0, 0.0, 0, 0.0) < 0)
+        if (record_end(dr->db, c->id, c->attempt, "interrupted", 0, 0, msg, 0.0, 0, 0.0, 0, 0.0) < 0)
             db_error(dr);
-        dr->n_failed++;
+        list_add(&dr->leave, &dr->n_leave, c->id);
+        dr->launch_failed = 1;
         return;
     }
     long long log_from = file_size(log);

@@ -247,6 +247,11 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
     char *mtext = sb_take(&m);
     int wrote = write_file_atomic(manifest, mtext);
     free(mtext);
+    if (wrote) {
+        snprintf(msg, sizeof msg, "cannot write %s: %s", manifest, strerror(errno));
+        submit_failed(dr, c, n, msg);
+        return;
+    }
 
     struct sbuf b = {0};
     char now[32];
@@ -301,7 +306,7 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
            "put ended \"$rc\" \"$sig\"\n"
            "exit 0\n");
     char *stext = sb_take(&b);
-    wrote = wrote || write_file_atomic(script, stext);
+    wrote = write_file_atomic(script, stext);
     free(stext);
     if (wrote || chmod(script, 0755)) {
         snprintf(msg, sizeof msg, "cannot write %s: %s", script, strerror(errno));

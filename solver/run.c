@@ -271,6 +271,7 @@ struct run {
     const struct run_opts *o;
     int settled; /* the run ended early: the flow had settled (monitors.stop_when_settled) */
     double last_status_wall;
+    int status_warned; /* a write of DIR/status failed, and the warning was given */
     struct sim *s;
     struct monitor mon;
     struct run_outputs out;
@@ -293,7 +294,12 @@ static void write_status(struct run *r, const char *state, const char *message)
              state, (long)getpid(), host, r->s ? r->s->t : 0.0, r->s ? r->s->par.t_end : 0.0,
              r->s ? (long long)r->s->step : 0LL, wall_time() - r->t_start_wall,
              (double)now.tv_sec + 1e-9 * (double)now.tv_nsec, dfsph_version, message ? message : "");
-    io_write_bytes_atomic(path, text, strlen(text)); /* best effort: the status is advisory */
+    /* best effort: the status is advisory (the results do not depend on it); said once */
+    if (io_write_bytes_atomic(path, text, strlen(text)) != 0 && !r->status_warned) {
+        fprintf(stderr, "dfsph-solve: warning: cannot write %s: %s (the run goes on; the status file is advisory)\n",
+                path, strerror(errno));
+        r->status_warned = 1;
+    }
     r->last_status_wall = wall_time();
 }
 

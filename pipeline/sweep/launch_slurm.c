@@ -247,6 +247,11 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
     char *mtext = sb_take(&m);
     int wrote = file_write_atomic(manifest, mtext, strlen(mtext));
     free(mtext);
+    if (wrote) {
+        snprintf(msg, sizeof msg, "cannot write %s: %s", manifest, strerror(errno));
+        submit_failed(dr, c, n, msg);
+        return;
+    }
 
     struct strbuf b = {0};
     char now[32];
@@ -301,7 +306,7 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
            "put ended \"$rc\" \"$sig\"\n"
            "exit 0\n");
     char *stext = sb_take(&b);
-    wrote = wrote || file_write_atomic(script, stext, strlen(stext));
+    wrote = file_write_atomic(script, stext, strlen(stext));
     free(stext);
     if (wrote || chmod(script, 0755)) {
         snprintf(msg, sizeof msg, "cannot write %s: %s", script, strerror(errno));

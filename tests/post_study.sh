@@ -53,6 +53,46 @@ GEOM=(solids.barrier.x0=1.0 solids.barrier.x1=1.05 monitors.sections.I.x0=0.98 m
       monitors.sections.II.x0=1.05 monitors.sections.II.x1=1.07 monitors.upstream_x=1.0
       resolution.dx=0.01 time.end=0.40)
 
+# golden REF TABLE2_CSV: every numeric cell of the csv's metric columns against REF
+# ("run metric value" lines, # comments), within the tolerances stated where it is
+# called; GOLDEN_UPDATE=1 rewrites REF from the csv instead
+golden() {
+    local ref=$1 csv=$2
+    local cols="hmax_m umax_m_s fr hj_m hj_ffm_m hj_mj_m qp_m2_s qr_m2_s re_pct eb cj qpf_ratio hc_over_hmax"
+    if [ "${GOLDEN_UPDATE:-0}" = 1 ]; then
+        { echo "# $ref: the tiny study of tests/post_study.sh (dx = 1 cm, 0.4 s runs), Table 2's metrics"
+          echo "# written by GOLDEN_UPDATE=1 make test TESTS=post_study; compared by golden() there"
+          awk -F, -v cols="$cols" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; n = split(cols, k, " "); next }
+               { for (j = 1; j <= n; j++) if ($c[k[j]] != "") print $1, k[j], $c[k[j]] }' "$csv"; } >"$ref"
+        pass "golden: $ref rewritten ($(grep -vc '^#' "$ref") values)"
+        return
+    fi
+    local out
+    out=$(awk -F, -v cols="$cols" '
+        FNR == NR { if ($0 !~ /^#/ && NF) { split($0, w, " "); ref[w[1] " " w[2]] = w[3]; nref++ } next }
+        FNR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; n = split(cols, k, " "); next }
+        { for (j = 1; j <= n; j++) {
+              key = $1 " " k[j]; v = $c[k[j]]
+              if (!(key in ref)) { if (v != "") { extra++; print "  golden: " key " = " v " not in the reference  FAIL" } continue }
+              seen[key] = 1; r = ref[key]
+              if (v == "") { bad++; print "  golden: " key " is NULL, reference " r "  FAIL"; continue }
+              tol = 0.02 * (r < 0 ? -r : r)
+              if (k[j] ~ /^q[pr]_/ && tol < 1e-4) tol = 1e-4
+              if (k[j] == "re_pct" && tol < 0.5) tol = 0.5
+              if ((k[j] == "eb" || k[j] == "cj") && tol < 0.01) tol = 0.01
+              d = v - r; if (d < 0) d = -d
+              if (d > tol) { bad++; printf "  golden: %s = %s, reference %s (|diff| %.3g > %.3g)  FAIL\n", key, v, r, d, tol }
+              else if (r != 0 && d / (r < 0 ? -r : r) > worst) { worst = d / (r < 0 ? -r : r); wkey = key }
+              checked++ } }
+        END { for (key in ref) if (!(key in seen)) { bad++; print "  golden: " key " missing from the table  FAIL" }
+              printf "  golden: %d values against %d in the reference, %d outside their tolerance, %d new; largest relative difference %.2g (%s)\n",
+                     checked, nref, bad, extra, worst, wkey == "" ? "-" : wkey
+              exit !(bad == 0 && extra == 0 && checked == nref && nref > 0) }' "$ref" "$csv")
+    local st=$?
+    echo "$out"
+    [ $st -eq 0 ] && pass "golden: Table 2 within the tolerances of $ref" || flunk "golden: Table 2 against $ref"
+}
+
 # case_files S ID THETA EXTRA...: overrides and resolved config of a case in S/cfg
 case_files() {
     local s=$1 id=$2 theta=$3
@@ -290,6 +330,16 @@ study() {
     cmp -s "$S/table2.csv.2" "$S/results/tiny/table2.csv" && cmp -s "$S/report.md.2" "$S/reports/tiny/report.md"
     expect "rerun: the same table2.csv and report.md" $? 0
     expect "rerun: figures redrawn" "$(grep -c drawing "$S/post3.err")" 0
+
+    # golden file: the tiny study's Table 2 against tests/golden/tiny_study.ref (Basilisk
+    # style), so that a change of a default or of the scheme that moves a metric fails
+    # here until the reference is regenerated on purpose (GOLDEN_UPDATE=1 make test
+    # TESTS=post_study), in a commit that says why. Same inputs give the same bits, so
+    # any difference is a change of the code; the tolerance lets through what a
+    # reordering of floating-point sums can do over these 0.4 s runs and stops a
+    # change of the physics: 2 % of the value, and at least 1e-4 m^2/s for discharges
+    # (an outlet that passes almost nothing), 0.5 points for RE, 0.01 for EB and Cj
+    golden tests/golden/tiny_study.ref "$S/results/tiny/table2.csv"
 
     # --compare A B: the study against a copy whose Hj is 10 % higher: +10 % on every Hj,
     # no other metric moved, the figure drawn, neither database changed; a missing one: exit 2

@@ -406,6 +406,25 @@ study() {
         "$S/reports/neg/report.md"
     expect "neg: report.md names I25-H2 and I25-H4, not I25-H6" $? 0
 
+    # the flow-field figures' cases are study data: the study file's report.snapshot_cases
+    # (here one case), else the middle slope's free, closed and middle open dam (I35's:
+    # no results in this study, so none drawn)
+    mkdir -p "$S/cfgs"
+    printf 'scene = "flume";\nreport = { snapshot_cases = [ "I25-H2" ]; };\n' >"$S/cfgs/tiny.cfg"
+    local SD=$S/results/tiny_snaps.db
+    cp "$DB" "$SD"
+    sqlite3 "$SD" "UPDATE study SET study_file = 'cfgs/tiny.cfg'"
+    "$POST" "$SD" --root "$S" --reports "$S/snaps" --tables "$S/snaps" --quiet 2>"$S/snaps.err"
+    expect "report.snapshot_cases: exit status" $? 0
+    expect "report.snapshot_cases [I25-H2]: flow-field figures drawn" \
+        "$(cd "$S/snaps" && ls snap_speed_*.png 2>/dev/null | tr '\n' ' ')" "snap_speed_I25-H2.png "
+    sqlite3 "$SD" "UPDATE study SET study_file = 'cfgs/none.cfg'"
+    "$POST" "$SD" --root "$S" --reports "$S/snaps2" --tables "$S/snaps2" --quiet 2>/dev/null
+    expect "no study file: the middle slope's cases, none with results: figures drawn" \
+        "$(cd "$S/snaps2" && ls snap_speed_*.png 2>/dev/null | wc -l)" 0
+    expect "no study file: the report names I35's flow fields as not drawn" \
+        "$(grep -A 4 '^### snap_speed_I35$' "$S/snaps2/report.md" | grep -c '^Not drawn: the case has no results')" 1
+
     # damaged run files: exit 2, the message names the file, nothing written.
     # monitors.h5 and final.h5 are sealed (solver/io.h): the whole-file checksum is
     # checked before HDF5 parses a byte, so each damage below is reported as such

@@ -157,6 +157,8 @@ input)
     expect_error "unknown top-level key" "bad/unknown.cfg:$L" "key 'scenery'" "unknown key" -- init "$d/bad/unknown.cfg" --results "$d/r"
     bad lable 's/{ label = "H0"/{ lable = "H0"/'
     expect_error "unknown key in a level" "bad/lable.cfg:$L" "key 'axes[0].levels[1].lable'" -- init "$d/bad/lable.cfg" --results "$d/r"
+    bad report 's/^scene = "flume";/scene = "flume"; report = { snapshot_cases = [ 1 ]; };/'
+    expect_error "report.snapshot_cases not case ids" "bad/report.cfg:$L" "key 'report.snapshot_cases'" "not a string" -- init "$d/bad/report.cfg" --results "$d/r"
     bad kind 's/kind = "closed"/kind = "shut"/'
     expect_error "kind not one of the three" "bad/kind.cfg:$L" "key 'axes[0].levels[1].kind'" "not one of" -- init "$d/bad/kind.cfg" --results "$d/r"
     bad noeq 's/"time.end=0.15"/"time.end 0.15"/'

@@ -240,6 +240,12 @@ int post_case_load(struct post_case *c, const char *root, char *msg, size_t n);
  * written at each checkpoint). 0, or -1 with msg naming the file. */
 int post_run_load(struct post_case *c, const char *dir, char *msg, size_t n);
 
+/* The cases of the flow-field figures, comma-separated, into buf: the study file's
+ * report.snapshot_cases (the file named in the study row, relative to root), or,
+ * without one, the free flow, the closed dam and the open dam of the middle outlet
+ * height of the middle slope. */
+void post_snapshot_cases(const struct post_study *st, const char *root, char *buf, size_t n);
+
 /* Particles of a snapshot (fluid and ghosts), for the flow-field figures. */
 struct snapshot {
     double t;

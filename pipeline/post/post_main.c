@@ -60,7 +60,9 @@ static void usage(FILE *f)
             "  --reports DIR          folder of the figures and the report\n"
             "  --smooth S             smoothing window W in seconds (default %g): maxima on a centred\n"
             "                         moving average of width W, Qr on the trailing mean over the last W\n"
-            "  --snapshot-cases LIST  cases of the flow-field figures (default I25,I25-H0,I25-H2)\n"
+            "  --snapshot-cases LIST  cases of the flow-field figures (default: the study file's\n"
+            "                         report.snapshot_cases, else the middle slope's free flow, closed\n"
+            "                         dam and open dam of the middle outlet height)\n"
             "  --snapshot-times LIST  their instants in seconds, e.g. 0.6,1.0,5.0 (the nearest snapshots);\n"
             "                         auto (default): the arrival of the front at the dam section, the\n"
             "                         highest flow depth there, and the end of the run\n"
@@ -211,7 +213,7 @@ static const struct option longopts[] = {
 int main(int argc, char **argv)
 {
     const char *study_arg = NULL, *root_opt = NULL, *tables_opt = NULL, *reports_opt = NULL;
-    const char *snap_cases = "I25,I25-H0,I25-H2", *snap_times = "auto", *unc_opt = NULL, *study_b = NULL;
+    const char *snap_cases = NULL, *snap_times = "auto", *unc_opt = NULL, *study_b = NULL;
     double smooth = METRICS_SMOOTH_DEFAULT;
     int figures = 1, keep_going = 0, quiet = 0, colour = COLOUR_SPEED, max_frames = POST_RUN_FRAMES_DEFAULT;
     int compare = 0;
@@ -500,7 +502,10 @@ int main(int argc, char **argv)
             fprintf(stderr, "dfsph-post: %s: cannot create the folder\n", reports_dir);
             rc = EXIT_RUNTIME;
         } else {
-            struct plot_options po = {reports_dir, root, snap_cases, snap_times, quiet};
+            char study_snaps[1024];
+            if (!snap_cases)
+                post_snapshot_cases(&st, root, study_snaps, sizeof study_snaps);
+            struct plot_options po = {reports_dir, root, snap_cases ? snap_cases : study_snaps, snap_times, quiet};
             if (plot_all(&st, &po, figs, msg, sizeof msg)) {
                 fprintf(stderr, "dfsph-post: figures: %s\n", msg);
                 rc = EXIT_RUNTIME;

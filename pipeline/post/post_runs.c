@@ -8,6 +8,7 @@
  */
 #include <errno.h>
 #include <hdf5.h>
+#include <libconfig.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -434,4 +435,54 @@ void post_snapshots_extent(const struct snapshot *sn, int ns, double *xmin, doub
             if (sn[k].kind[i] == 0)
                 *ytop = fmax(*ytop, sn[k].y[i]);
         }
+}
+
+void post_snapshot_cases(const struct post_study *st, const char *root, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    char path[4200];
+    if (st->study_file && st->study_file[0]) {
+        if (st->study_file[0] == '/')
+            snprintf(path, sizeof path, "%s", st->study_file);
+        else
+            snprintf(path, sizeof path, "%s/%s", root, st->study_file);
+        config_t cf;
+        config_init(&cf);
+        if (config_read_file(&cf, path) == CONFIG_TRUE) {
+            const config_setting_t *l = config_lookup(&cf, "report.snapshot_cases");
+            for (int i = 0; l && i < config_setting_length(l); i++) {
+                const char *id = config_setting_get_string_elem(l, (unsigned)i);
+                if (id && strlen(buf) + strlen(id) + 2 < n)
+                    snprintf(buf + strlen(buf), n - strlen(buf), "%s%s", buf[0] ? "," : "", id);
+            }
+        }
+        config_destroy(&cf);
+        if (buf[0])
+            return;
+    }
+    if (st->n_theta == 0)
+        return;
+    const double th = st->theta[st->n_theta / 2];
+    int free_i = -1, closed_i = -1, open_idx[64], n_open = 0;
+    for (int i = 0; i < st->n; i++) {
+        const struct post_case *c = &st->c[i];
+        if (fabs(c->theta_deg - th) > 1e-9)
+            continue;
+        if (c->kind == KIND_FREE && free_i < 0)
+            free_i = i;
+        else if (c->kind == KIND_CLOSED && closed_i < 0)
+            closed_i = i;
+        else if (c->kind == KIND_OPEN && n_open < 64)
+            open_idx[n_open++] = i;
+    }
+    for (int a = 1; a < n_open; a++) /* by outlet height */
+        for (int b = a; b > 0 && st->c[open_idx[b - 1]].hc_m > st->c[open_idx[b]].hc_m; b--) {
+            int t = open_idx[b];
+            open_idx[b] = open_idx[b - 1];
+            open_idx[b - 1] = t;
+        }
+    int pick[3] = {free_i, closed_i, n_open ? open_idx[(n_open - 1) / 2] : -1};
+    for (int k = 0; k < 3; k++)
+        if (pick[k] >= 0 && strlen(buf) + strlen(st->c[pick[k]].id) + 2 < n)
+            snprintf(buf + strlen(buf), n - strlen(buf), "%s%s", buf[0] ? "," : "", st->c[pick[k]].id);
 }

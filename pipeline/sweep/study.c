@@ -417,15 +417,42 @@ static int parse_entry(struct parse *p, const config_setting_t *e, int index, st
     return 0;
 }
 
+/* report = { snapshot_cases = [ "ID", ... ]; }: what dfsph-post draws the flow fields
+ * of (pipeline/post/post_runs.c reads it); checked here, so that a typo is caught
+ * before the runs, not after */
+static int parse_report(struct parse *p, const config_setting_t *root)
+{
+    static const char *const allowed[] = {"snapshot_cases", NULL};
+    const config_setting_t *r = config_setting_get_member(root, "report");
+    if (!r)
+        return 0;
+    if (!config_setting_is_group(r))
+        return fail(p, r, "report", "must be a group { snapshot_cases = [...]; }");
+    if (check_members(p, r, "report", allowed))
+        return -1;
+    const config_setting_t *l = config_setting_get_member(r, "snapshot_cases");
+    if (!l)
+        return 0;
+    int t = config_setting_type(l);
+    if (t != CONFIG_TYPE_ARRAY && t != CONFIG_TYPE_LIST)
+        return fail(p, l, "report.snapshot_cases", "must be a list of case ids [\"I25\", ...]");
+    for (int i = 0; i < config_setting_length(l); i++)
+        if (config_setting_type(config_setting_get_elem(l, (unsigned)i)) != CONFIG_TYPE_STRING)
+            return fail(p, l, "report.snapshot_cases", "element %d is not a string (a case id)", i + 1);
+    return 0;
+}
+
 static int parse_root(struct parse *p, const config_setting_t *root, struct study *s)
 {
     static const char *const allowed[] = {"scene", "description", "set", "presets", "default_preset",
-                                          "id_separator", "axes", "exclude", "cases", NULL};
+                                          "id_separator", "axes", "exclude", "cases", "report", NULL};
     if (check_members(p, root, "", allowed) || get_string(p, root, "", "scene", 1, &s->scene) ||
         get_string(p, root, "", "description", 0, &s->description) ||
         get_string(p, root, "", "default_preset", 0, &s->default_preset) ||
         get_string(p, root, "", "id_separator", 0, &s->separator) ||
         get_set_list(p, root, "", "set", &s->set, &s->n_set))
+        return -1;
+    if (parse_report(p, root))
         return -1;
     if (!s->separator)
         s->separator = xstrdup("-");

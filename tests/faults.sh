@@ -27,6 +27,20 @@
 # dfsph-sweep run's database (its -wal and -shm too) on a 3-case study of 0.04 s, and
 # init's;
 # dfsph-post's database (and its table files) on that study's results.
+#
+# Then, one or two representative calls each (not in turn):
+#   - the advisory files: the solver's status and timing.txt (exit 0, a warning, the
+#     same results); the sweep's case.cfg and solver.log lines (local launcher) and the
+#     Slurm launcher's manifest, written with the task script before sbatch (sbatch,
+#     squeue, scancel replaced by stand-ins that fail): exit 1 naming the file, or 0 for
+#     a lost log line; the cases left
+#     interrupted or pending, never failed; the rerun completes with the same results
+#   - short writes (FAULTSHIM_SHORT): a checkpoint's and final.h5's image and the
+#     database's write-ahead log (the rest is written: the same results); the
+#     checkpoint's followed by a full disk (exit 1, nothing truncated under its name)
+#   - a disk that stays full (FAULTSHIM_FAIL=N+) from the middle of a solver run (the
+#     second snapshot's index) and of a sweep (the driver's database): exit 1, what was
+#     committed before is kept, and the resume / rerun gives the undisturbed results
 set -u
 BIN=$1; TESTBIN=$2; W=$3; shift 3
 PARTS=("$@"); [ ${#PARTS[@]} -eq 0 ] && PARTS=(solver sweep post)
@@ -58,8 +72,12 @@ with_shim() {
 calls_of() { awk '{ s += $4 } END { print s + 0 }' "$1.report" 2>/dev/null || echo 0; }
 failed_of() { awk '{ s += $6 } END { print s + 0 }' "$1.report" 2>/dev/null || echo 0; }
 # the file whose write failed (the target of a rename), without .tmp
-failed_file() { awk '/ FAILED$/ { print $(NF - 1) }' "$1.trace" | sed -e 's/\.tmp$//' -e 's/-\(wal\|shm\|journal\)$//' | head -1; }
-failed_call() { awk '/ FAILED$/ { n = split($(NF - 1), p, "/"); print $2 " " p[n] }' "$1.trace" | head -1; }
+failed_file() { awk '/ FAILED$/ { sub(/ SHORT FAILED$/, " FAILED"); print $(NF - 1) }' "$1.trace" | sed -e 's/\.tmp$//' -e 's/-\(wal\|shm\|journal\)$//' | head -1; }
+failed_call() { awk '/ FAILED$/ { s = sub(/ SHORT FAILED$/, " FAILED"); n = split($(NF - 1), p, "/"); print $2 (s ? " (short)" : "") " " p[n] }' "$1.trace" | head -1; }
+# nth_call TAG FUNCTION K [REGEX]: the index of the K-th call of FUNCTION (on a file whose path matches REGEX)
+nth_call() { awk -v fn="$2" -v k="$3" -v re="${4:-}" '$2 == fn && $NF ~ re && ++n == k { print $1; exit }' "$1.trace"; }
+# the files a run committed (renamed into place) before its first failed call
+committed_before() { awk '/ FAILED$/ { exit } $2 == "rename" && !seen[$NF]++ { print $NF }' "$1.trace"; }
 kinds() { awk '{ if (!($2 in k)) o[++m] = $2; k[$2]++ } END { for (i = 1; i <= m; i++) printf "%s%s %d", (i > 1 ? ", " : ""), o[i], k[o[i]] }' "$1.trace"; }
 
 sample() { # sample N: the call indices to fail
@@ -130,6 +148,118 @@ solver_site() { # site glob
     [ $ok -eq 0 ] || fail=1
 }
 
+# verdict TAG WHY TEXT: print the line of one faulted run (ok when WHY is empty)
+verdict() {
+    if [ -z "$2" ]; then say "$1: $3  ok"; else say "$1: $3: $2 FAIL"; fail=1; fi
+}
+# every checkpoint in dir valid, at least MIN of them; echo a problem, or nothing
+checkpoints_ok() { # dir min
+    local f n=0
+    for f in "$1"/checkpoint_*.h5; do
+        [ -e "$f" ] || continue
+        "$TESTBIN/check_checkpoint" "$f" >/dev/null || echo -n "$(basename "$f") invalid; "
+        n=$((n + 1))
+    done
+    [ $n -ge "$2" ] || echo -n "$n checkpoints left (at least $2 expected); "
+}
+
+# The advisory files (status, timing.txt): what drivers and benchmarks read, not results.
+# A failed write is a warning naming the file; the run goes on to the undisturbed
+# results, exit 0; --resume then finds it finished.
+solver_advisory() { # file glob call...
+    local file=$1 glob=$2; shift 2
+    local base=$W/solver/advisory_$file d i st why msg
+    rm -rf "$base"*
+    for i in "$@"; do
+        d=$base.$i
+        with_shim "$glob" "$i" "$d" "$SOLVE" "${CASE[@]}" --out "$d" 2>"$d.err"; st=$?
+        why=""
+        [ "$(failed_of "$d")" -eq 1 ] || why+="call $i not reached; "
+        grep -qE "Sanitizer|runtime error:" "$d.err" && why+="sanitizer report; "
+        [ $st -eq 0 ] || why+="exit $st (expected 0); "
+        msg=$(grep -m1 "^dfsph-solve: warning: cannot write .*/$file: " "$d.err" | sed "s|$W/||g" | cut -c1-130)
+        [ -n "$msg" ] || why+="no warning naming $file; "
+        ls "$d"/*.tmp >/dev/null 2>&1 && why+="left $(cd "$d" && ls *.tmp); "
+        local df; df=$(same_run "$d"); [ -n "$df" ] && why+="differs: $df; "
+        "$SOLVE" "${CASE[@]}" --out "$d" --resume 2>"$d.resume.err" && grep -q "nothing to do" "$d.resume.err" ||
+            why+="--resume did not find it finished: $(tail -1 "$d.resume.err"); "
+        verdict "advisory $file call $i ($(failed_call "$d"))" "$why" \
+            "exit 0 \"$msg\"; same results; --resume: nothing to do"
+    done
+}
+
+# A short write (FAULTSHIM_SHORT: write() puts half the buffer on disk and returns that
+# count): the writer must write the rest (or report it), never put a truncated file
+# under its name. The K-th write of a site: exit 0, the undisturbed results, no .tmp,
+# the checkpoints valid. With FULL, every later call of the site fails too (a disk
+# that fills inside the buffer): exit 1 naming the file, no .tmp, the checkpoints
+# before it valid, and the resume gives the undisturbed results.
+solver_short() { # site glob K [full]: site and glob those of solver_site, whose counting trace it reads
+    local site=$1 glob=$2 k=$3 full=${4:-} base=$W/solver/short_$1 d i n st why df
+    local count=$W/solver/$site.count
+    [ -f "$count.trace" ] || { say "short write $site: no counting trace of solver_site $site  FAIL"; fail=1; return; }
+    i=$(nth_call "$count" write "$k")
+    [ -n "$i" ] || { say "short write $site: no write number $k in $(calls_of "$count") calls  FAIL"; fail=1; return; }
+    n=$i${full:++}
+    d=$base.$n
+    rm -rf "$d"*
+    FAULTSHIM_SHORT=1 with_shim "$glob" "$n" "$d" "$SOLVE" "${CASE[@]}" --out "$d" 2>"$d.err"; st=$?
+    why=$(grep -q " SHORT FAILED$" "$d.trace" || echo -n "call $i was no short write; ")
+    # the checkpoints committed before call i (checkpoint.keep = 2 of them are kept)
+    local before; before=$(awk -v i="$i" '$1 >= i { exit } $2 == "rename" && $NF ~ /checkpoint_/ { n++ } END { print n + 0 }' "$count.trace")
+    why+=$(checkpoints_ok "$d" $((before < 2 ? before : 2)))
+    ls "$d"/*.tmp >/dev/null 2>&1 && why+="left $(cd "$d" && ls *.tmp); "
+    if [ -z "$full" ]; then
+        [ $st -eq 0 ] || why+="exit $st (expected 0: the rest written by another write()): $(grep -m1 '^dfsph-solve: ' "$d.err" | cut -c1-150); "
+        grep -qE "Sanitizer|runtime error:" "$d.err" && why+="sanitizer report; "
+        df=$(same_run "$d"); [ -n "$df" ] && why+="differs: $df; "
+        verdict "short write, $site call $i ($(failed_call "$d"))" "$why" \
+            "exit 0, $(grep -c " write " "$d.trace") writes for $(grep -c " write " "$count.trace"); same results"
+    else
+        why+=$(bad_exit $st "$d.err" "$(failed_file "$d")")
+        "$SOLVE" "${CASE[@]}" --out "$d" --resume 2>"$d.resume.err" || why+=" the resume failed: $(tail -1 "$d.resume.err")"
+        df=$(same_run "$d"); [ -n "$df" ] && why+=" after the resume, differs: $df"
+        verdict "short write, $site call $i, then a full disk ($(failed_call "$d"))" "$why" \
+            "exit 1 \"$(grep -m1 '^dfsph-solve: ' "$d.err" | sed "s|$W/||g" | cut -c14-140)\"; $(ls "$d"/checkpoint_*.h5 2>/dev/null | wc -l) checkpoints valid; resumed: same results"
+    fi
+}
+
+# A disk that stays full: every write call to the run directory fails from the rename
+# of the second snapshot's index on (FAULTSHIM_FAIL=N+; mid-run, and a file that
+# exists is being replaced). Exit 1 naming the file; every file committed before it
+# is still there (the snapshots identical to the undisturbed run's, the newest
+# checkpoint valid), no .tmp; once the disk is free, --resume gives the undisturbed
+# results.
+solver_full() {
+    local glob='*/solver/full.*/*' base=$W/solver/full d n st why f last
+    rm -rf "$base"*
+    with_shim "$glob" 0 "$base.count" "$SOLVE" "${CASE[@]}" --out "$base.count" 2>/dev/null ||
+        { say "full disk: the counting run failed  FAIL"; fail=1; return; }
+    n=$(nth_call "$base.count" rename 2 'snapshots[.]xmf$')
+    [ -n "$n" ] || { say "full disk: no second rename of snapshots.xmf in the counting run  FAIL"; fail=1; return; }
+    d=$base.$n
+    with_shim "$glob" "$n+" "$d" "$SOLVE" "${CASE[@]}" --out "$d" 2>"$d.err"; st=$?
+    why=""
+    [ "$(failed_of "$d")" -ge 1 ] || why+="call $n not reached; "
+    why+=$(bad_exit $st "$d.err" "$(failed_file "$d")")
+    local kept=0
+    for f in $(committed_before "$d"); do
+        case $(basename "$f") in
+        checkpoint_*) last=$f ;;
+        snap_*) h5diff -q "$W/solver/ref/$(basename "$f")" "$f" /particles /particles >/dev/null 2>&1 &&
+                    kept=$((kept + 1)) || why+=" $(basename "$f") lost or changed;" ;;
+        *) [ -e "$f" ] && kept=$((kept + 1)) || why+=" $(basename "$f") lost;" ;;
+        esac
+    done
+    [ -n "${last:-}" ] && "$TESTBIN/check_checkpoint" "$last" >/dev/null || why+=" the newest checkpoint (${last:-none}) lost or invalid;"
+    why+=$(checkpoints_ok "$d" 1)
+    ls "$d"/*.tmp >/dev/null 2>&1 && why+=" left $(cd "$d" && ls *.tmp)"
+    "$SOLVE" "${CASE[@]}" --out "$d" --resume 2>"$d.resume.err" || why+=" the resume failed: $(tail -1 "$d.resume.err")"
+    local df; df=$(same_run "$d"); [ -n "$df" ] && why+=" after the resume, differs: $df"
+    verdict "full disk from call $n of $(calls_of "$base.count") on ($(failed_call "$d"), $(failed_of "$d") calls failed)" "$why" \
+        "exit 1 \"$(grep -m1 '^dfsph-solve: ' "$d.err" | sed "s|$W/||g" | cut -c14-140)\"; the $kept files committed before and $(basename "${last:-}") kept; resumed: same results"
+}
+
 solver_part() {
     mkdir -p "$W/solver"
     rm -rf "$W/solver/ref"
@@ -139,6 +269,15 @@ solver_part() {
     solver_site snapshot '*/snap_*|*/snapshots.xmf*'
     solver_site final '*/final.h5*'
     solver_site config '*/config.resolved.cfg*'
+    # the first status (write; written again at exit) and timing.txt's rename
+    solver_advisory status '*/status*' 1
+    solver_advisory timing.txt '*/timing.txt*' 3
+    # the third checkpoint's image (checkpoints are read back after the write), alone and
+    # then with a full disk; final.h5's (not read back)
+    solver_short checkpoint '*/checkpoint_*' 3
+    solver_short checkpoint '*/checkpoint_*' 3 full
+    solver_short final '*/final.h5*' 1
+    solver_full
 }
 
 # ------------------------------------------------------------------ dfsph-sweep
@@ -263,6 +402,106 @@ sweep_init_site() {
     [ $ok -eq 0 ] || fail=1
 }
 
+# The driver's other files, a short write and a full disk, each on the same study.
+# sweep_after R ST: the checks after a sweep whose driver met the fault (the run's
+# stdout in R.out, stderr in R.err, the shim's files R.trace, R.report): exit 0, or 1
+# with a message naming the file; no sanitizer report; PRAGMA integrity_check ok; no
+# case failed because of it; no *.tmp left. Then `dfsph-sweep run` again, without the
+# fault and with the local launcher: exit 0, every case done, attempts rows =
+# attempts, and each case's results those of the undisturbed sweep. The problems go
+# to WHY (global; empty if none), the states the fault left to LEFT.
+sweep_after() {
+    local r=$1 st=$2 db=$1/faults_tiny.db why="" ic st2
+    grep -qE "Sanitizer|runtime error:" "$r.err" && why+="sanitizer report; "
+    [ "$st" -eq 0 ] || why+=$(bad_exit "$st" "$r.err" "$(failed_file "$r")")
+    ic=$(q "$db" "PRAGMA integrity_check")
+    [ "$ic" = ok ] || why+=" integrity_check: $ic;"
+    LEFT=$(q "$db" "SELECT group_concat(id || ' ' || status, ', ') FROM cases")
+    [ "$(q "$db" "SELECT count(*) FROM cases WHERE status NOT IN ('pending', 'running', 'interrupted', 'done')")" = 0 ] ||
+        why+=" a case in a wrong state: $LEFT;"
+    [ -z "$(find "$r" -name '*.tmp')" ] || why+=" left $(find "$r" -name '*.tmp' -printf '%f ');"
+    "$SWEEP" run "$(STUDY_FILE)" --results "$r" -j 1 --threads 1 >"$r.rerun" 2>&1; st2=$?
+    [ $st2 -eq 0 ] || why+=" the rerun: exit $st2: $(tail -1 "$r.rerun");"
+    [ "$(q "$db" "SELECT count(*) FROM cases WHERE status = 'done'")" = 3 ] || why+=" not all done after the rerun;"
+    [ "$(q "$db" "SELECT sum(attempts) FROM cases")" = "$(q "$db" "SELECT count(*) FROM attempts")" ] ||
+        why+=" attempts column and rows disagree;"
+    [ "$(q "$db" "PRAGMA integrity_check")" = ok ] || why+=" integrity_check after the rerun;"
+    local df; df=$(same_sweep "$r"); [ -n "$df" ] && why+=" after the rerun, differs: $df"
+    WHY=$why
+}
+# sweep_fault TAG GLOB FAIL WANT [ENV=VALUE...] -- [dfsph-sweep run options]: init a
+# fresh results directory W/sweep/TAG.FAIL, run the sweep with the shim failing call
+# FAIL of GLOB's files (WANT: a pattern of the call it must be, as failed_call prints
+# it), check (sweep_after), and print the verdict
+sweep_fault() {
+    local tag=$1 glob=$2 n=$3 want=$4; shift 4
+    local envs=() r
+    while [ $# -gt 0 ] && [ "$1" != -- ]; do envs+=("$1"); shift; done
+    shift
+    r=$W/sweep/$tag.$n
+    rm -rf "$r"*
+    "$SWEEP" init "$(STUDY_FILE)" --results "$r" >/dev/null 2>&1 || { say "$tag: init failed  FAIL"; fail=1; return; }
+    env ${envs[@]+"${envs[@]}"} LD_PRELOAD=$PRELOAD FAULTSHIM_PATH=$glob FAULTSHIM_FAIL=$n FAULTSHIM_TRACE=$r.trace \
+        FAULTSHIM_REPORT=$r.report "$SWEEP" run "$(STUDY_FILE)" --results "$r" --threads 1 "$@" >"$r.out" 2>"$r.err"
+    local st=$? why="" msg
+    [ "$(failed_of "$r")" -ge 1 ] || why+="call $n not reached ($(calls_of "$r") calls); "
+    [[ $(failed_call "$r") == $want ]] || why+="call $n is not '$want'; "
+    sweep_after "$r" $st
+    why+=$WHY
+    msg=$(grep -m1 -E "^dfsph-sweep: (cannot|DB|.*disk)" "$r.err" | sed 's/^dfsph-sweep: //' | sed "s|$W/||g" | cut -c1-130)
+    verdict "$tag call $n ($(failed_call "$r"))" "$why" "exit $st${msg:+ \"$msg\"}; left: $LEFT; rerun: all done once, same results"
+}
+# sweep_count TAG GLOB [ENV=VALUE...] -- [options]: an undisturbed sweep with the shim
+# counting (W/sweep/TAG.count.trace, .report)
+sweep_count() {
+    local tag=$1 glob=$2; shift 2
+    local envs=() r=$W/sweep/$tag.count
+    while [ $# -gt 0 ] && [ "$1" != -- ]; do envs+=("$1"); shift; done
+    shift
+    rm -rf "$r"*
+    "$SWEEP" init "$(STUDY_FILE)" --results "$r" >/dev/null 2>&1
+    env ${envs[@]+"${envs[@]}"} LD_PRELOAD=$PRELOAD FAULTSHIM_PATH=$glob FAULTSHIM_FAIL=0 FAULTSHIM_TRACE=$r.trace \
+        FAULTSHIM_REPORT=$r.report "$SWEEP" run "$(STUDY_FILE)" --results "$r" --threads 1 "$@" >"$r.out" 2>&1
+}
+
+sweep_files() {
+    local i
+    # the local launcher's case.cfg and solver.log lines (the driver's calls only: the
+    # solvers it starts inherit the shim, and write solver.log too). Per case: case.cfg
+    # written atomically, the start line, the solver's run, the end line. Failed: the
+    # first case's case.cfg rename (exit 1, the case left interrupted; a failed start
+    # line takes the same path) and its end line (a log line lost: exit 0)
+    local only_sweep=FAULTSHIM_EXE=*/dfsph-sweep files='*/solver.log|*/case.cfg*'
+    sweep_count files "$files" $only_sweep -- -j 1
+    i=$(nth_call "$W/sweep/files.count" rename 1)
+    sweep_fault files "$files" "${i:-0}" "rename case.cfg" $only_sweep -- -j 1
+    i=$(nth_call "$W/sweep/files.count" write 2 'solver[.]log$')
+    sweep_fault files "$files" "${i:-0}" "write solver.log" $only_sweep -- -j 1
+    # the Slurm launcher's manifest and task script (RUNS/slurm/submit-K.cases, .sh, in
+    # that order, by the same write_file_atomic), before sbatch: stand-ins for sbatch,
+    # squeue and scancel that fail (no cluster needed); the manifest's first call fails.
+    # The rerun: the local launcher.
+    local fake=$W/sweep/fakeslurm p
+    mkdir -p "$fake"
+    for p in sbatch squeue scancel; do
+        printf '#!/bin/sh\necho "%s: a stand-in of tests/faults.sh: no cluster" >&2\nexit 1\n' $p >"$fake/$p"
+        chmod +x "$fake/$p"
+    done
+    sweep_fault slurm '*/slurm/submit-*' 1 "* submit-*.cases.tmp" "PATH=$fake:$PATH" $only_sweep -- \
+        --launcher slurm --solver "$(cd "$(dirname "$SOLVE")" && pwd)/$(basename "$SOLVE")"
+    # the database: a short pwrite of the write-ahead log (SQLite writes the rest), and
+    # a full disk from the middle of the run on (the driver's calls: its solvers are
+    # not stopped by it), indices from the sweep part's counting run
+    local dbc=$W/sweep/db.count k
+    [ -f "$dbc.trace" ] || { say "database: no counting trace from the sweep part  FAIL"; fail=1; return; }
+    k=$(awk '$2 == "pwrite64" { n++ } END { print int((n + 1) / 2) }' "$dbc.trace")
+    i=$(nth_call "$dbc" pwrite64 "$k")
+    [ -n "$i" ] || { say "database: no pwrite64 in the counting trace  FAIL"; fail=1; return; }
+    sweep_fault short '*/faults_tiny.db*' "$i" "pwrite64 (short) *" FAULTSHIM_SHORT=1 -- -j 1
+    i=$(( $(calls_of "$dbc") / 2 ))
+    sweep_fault full '*/faults_tiny.db*' "$i+" "*" $only_sweep -- -j 1
+}
+
 # ------------------------------------------------------------------ dfsph-post
 post_dump() { sqlite3 "$1" .dump 2>&1 | grep -v "created_at\|post_info" ; }
 
@@ -325,7 +564,7 @@ post_part() {
 for p in "${PARTS[@]}"; do
     case $p in
     solver) solver_part ;;
-    sweep) sweep_part; sweep_init_site ;;
+    sweep) sweep_part; sweep_init_site; sweep_files ;;
     sweep_init) mkdir -p "$W/sweep"; write_study; sweep_init_site ;;
     post) post_part ;;
     *) say "unknown part $p"; exit 2 ;;

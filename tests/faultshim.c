@@ -7,6 +7,14 @@
  *   FAULTSHIM_FAIL    N: the N-th matching call fails (1-based); N+: the N-th and every
  *                     later one (a disk that stays full); unset or 0: only count
  *   FAULTSHIM_ERRNO   ENOSPC (default) or EIO
+ *   FAULTSHIM_SHORT   1: the N-th call, if it is a write, pwrite or pwrite64 of more than one
+ *                     byte, writes the first half of its buffer and returns that count (a
+ *                     short write, errno untouched) instead of failing; with N+ every later
+ *                     call fails as usual (a disk that fills in the middle of a buffer). Any
+ *                     other call at N fails as without it
+ *   FAULTSHIM_EXE     glob: only a process whose executable (/proc/self/exe) matches counts
+ *                     and fails calls (default: every process; FAULTSHIM_* is inherited by
+ *                     the programs a driver starts, and each counts from 0)
  *   FAULTSHIM_REPORT  file: at exit, a line "pid P calls C failed F exe E" is appended
  *                     (only by a process that made a matching call)
  *   FAULTSHIM_TRACE   file: one line "n function path [FAILED]" per matching call
@@ -56,7 +64,7 @@
 /* This file's own state: the configuration read at the first call and the counters.
  * (A shim has no struct to pass around: the functions it replaces fix the signatures.) */
 static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
-static int inited, active, fail_errno = ENOSPC, sticky;
+static int inited, active, fail_errno = ENOSPC, sticky, short_write;
 static long fail_at, calls, failed;
 static char patterns[4096];
 
@@ -101,6 +109,18 @@ static void init_locked(void)
     const char *e = getenv("FAULTSHIM_ERRNO");
     if (e && strcmp(e, "EIO") == 0)
         fail_errno = EIO;
+    const char *sh = getenv("FAULTSHIM_SHORT");
+    short_write = sh && strcmp(sh, "1") == 0;
+    const char *x = getenv("FAULTSHIM_EXE");
+    if (x && *x) {
+        char exe[4096];
+        ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+        if (n <= 0)
+            return;
+        exe[n] = '\0';
+        if (fnmatch(x, exe, 0) != 0)
+            return; /* another program: it neither counts nor fails */
+    }
     pthread_atfork(NULL, NULL, child_after_fork);
     active = 1;
 }
@@ -130,7 +150,9 @@ static void append(const char *envname, const char *line)
     close(fd);
 }
 
-/* Count a call on path (or on fd's file when path is NULL); 1: make it fail. */
+/* Count a call on path (or on fd's file when path is NULL); 1: make it fail, 2: make it a
+ * short write (FAULTSHIM_SHORT: the N-th call only; the caller falls back to 1 if it is
+ * not a write of more than one byte). */
 static int hit(const char *fn, int fd, const char *path, const char *path2)
 {
     char link[4200];
@@ -158,8 +180,10 @@ static int hit(const char *fn, int fd, const char *path, const char *path2)
         calls++;
         fail = fail_at > 0 && (calls == fail_at || (sticky && calls > fail_at));
         failed += fail;
+        if (fail && short_write && calls == fail_at)
+            fail = 2;
         char line[4400];
-        snprintf(line, sizeof line, "%ld %s %s%s\n", calls, fn, link, fail ? " FAILED" : "");
+        snprintf(line, sizeof line, "%ld %s %s%s\n", calls, fn, link, fail == 2 ? " SHORT FAILED" : fail ? " FAILED" : "");
         append("FAULTSHIM_TRACE", line);
     }
     pthread_mutex_unlock(&lock);
@@ -190,9 +214,16 @@ __attribute__((destructor)) static void report(void)
         }                                                                                                              \
     } while (0)
 
+/* the write calls: a short write (hit 2) passes the first half of the buffer on */
+#define WRITE_HIT(name, n)                                                                                             \
+    int h_ = hit(name, fd, NULL, NULL);                                                                                \
+    FAIL_IF(h_ == 1 || (h_ == 2 && (n) < 2), -1);                                                                      \
+    if (h_ == 2)                                                                                                       \
+        n /= 2;
+
 ssize_t write(int fd, const void *buf, size_t n)
 {
-    FAIL_IF(hit("write", fd, NULL, NULL), -1);
+    WRITE_HIT("write", n);
     RESOLVE(write);
     return real_write(fd, buf, n);
 }
@@ -200,7 +231,7 @@ ssize_t write(int fd, const void *buf, size_t n)
 static ssize_t (*real_pwrite)(int, const void *, size_t, off_t);
 ssize_t pwrite(int fd, const void *buf, size_t n, off_t off)
 {
-    FAIL_IF(hit("pwrite", fd, NULL, NULL), -1);
+    WRITE_HIT("pwrite", n);
     RESOLVE(pwrite);
     return real_pwrite(fd, buf, n, off);
 }
@@ -208,7 +239,7 @@ ssize_t pwrite(int fd, const void *buf, size_t n, off_t off)
 static ssize_t (*real_pwrite64)(int, const void *, size_t, off64_t);
 ssize_t pwrite64(int fd, const void *buf, size_t n, off64_t off)
 {
-    FAIL_IF(hit("pwrite64", fd, NULL, NULL), -1);
+    WRITE_HIT("pwrite64", n);
     RESOLVE(pwrite64);
     return real_pwrite64(fd, buf, n, off);
 }

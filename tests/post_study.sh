@@ -3,20 +3,20 @@
 # bad input (MODE errors). Called by tests/run.sh (t_post_study, t_post_errors).
 #
 # The tiny study: the flume scene at dx = 0.01 m, theta = 25 deg, run for 0.40 s with
-# bin/dfsph-solve (1 thread each, two at a time). At 0.3 s the front of the block has
-# only reached x = 1.05 m, short of the dam at 1.60 m, so the dam, both monitor
-# sections and the retention abscissa are moved 0.60 m upstream (dam 1.00-1.05 m,
-# section I 0.98-1.01 m, section II 1.05-1.07 m, upstream_x = 1.00 m): the flow
-# reaches the dam at t ~ 0.28 s. Cases: I25 (free flow), I25-H0 (closed), I25-H2 and
-# I25-H4 (open, Hc = 2 and 4 cm, >= 2 dx), I25-H3 (pending: never run), I35 (failed)
-# and I35-H0 (pending). The database is built as dfsph-sweep builds it
+# bin/dfsph-solve (1 thread each, two at a time). Within the run the front of the block
+# stays well short of the dam at 1.60 m, so the dam, both monitor sections and the
+# retention abscissa are moved 0.60 m upstream (dam 1.00-1.05 m, section I 0.98-1.01 m,
+# section II 1.05-1.07 m, upstream_x = 1.00 m), which the flow reaches well within the run
+# (the figures: docs/validation.md, "post_study"). Cases: I25 (free flow), I25-H0
+# (closed), I25-H2 and I25-H4 (open, Hc = 2 and 4 cm, >= 2 dx), I25-H3 (pending: never
+# run), I35 (failed) and I35-H0 (pending). The database is built as dfsph-sweep builds it
 # (tests/post_fixture.sh); dfsph-post does not know the difference.
 # Both open dams have outlets of 2 and 4 particle spacings (Hc/dx <= 4.5): their outlet
 # metrics must be flagged as unresolved (POST_OUTLET_HC_DX_SHOWN).
 # Two more runs to 0.34 s make a second study (neg) of I25, I25-H0e, I25-H2, I25-H4 and
 # I25-H6: I25-H0e, the closed dam stopped while its depth still rises, has its Hj0
-# between the open dams' Hj (at 0.34 s its section I reads 0.11 m, I25-H2 ends at
-# 0.15 m, I25-H4 at 0.05 m), so I25-H2 has Cj < 0, which the fit must leave out;
+# between the open dams' Hj (docs/validation.md, "post_study"), so I25-H2 has Cj < 0,
+# which the fit must leave out;
 # I25-H6 (Hc = 6 cm, Hc/dx = 6) is an outlet that must not be flagged.
 set -u
 BIN=$1

@@ -54,11 +54,12 @@ t_poiseuille_newtonian() {
 
 t_leapfrog() {
     # the leapfrog split integrator (one evaluation per step) at cfl 1.25, a quarter above
-    # the constant the project uses with it (at cfl 2 the tank's pressure error is 163 %,
-    # measured): the tank at rest, the Newtonian Poiseuille flow, and the water dam break
-    # against Martin & Moyce with t_dambreak_water's tolerances (the one of the three
-    # where the density follows a velocity divergence: leaving it out of the drift, or
-    # taking it before the kick, blows the run up)
+    # the constant the project uses with it (at cfl 2 the tank's pressure is far out of
+    # tolerance: docs/validation.md, "leapfrog"): the tank at rest, the Newtonian
+    # Poiseuille flow, and the water dam break against Martin & Moyce with
+    # t_dambreak_water's tolerances (the one of the three where the density follows a
+    # velocity divergence: leaving it out of the drift, or taking it before the kick,
+    # blows the run up)
     solve configs/dambreak_water.cfg --out "$OUT/lf_dambreak" --until 0.25 --set numerics.integrator=leapfrog_rkl2 \
         --set numerics.cfl=1.25 || return 1
     "$TESTBIN/check_dambreak" "$OUT/lf_dambreak" tests/data 0.25 0.10 >"$OUT/lf_dambreak.txt"
@@ -76,12 +77,13 @@ t_viscous_startup() {
     # e-folding time of its slowest mode; u_max 37 % of the steady one), against the sine
     # series (check_poiseuille --transient): the time integration of the viscous term,
     # which the steady profile cannot test. The acoustic step is 18x the explicit viscous
-    # limit here. Measured L2 errors: RK4 0.27 %; the split integrators 1.47 % at cfl 1
-    # (0.65 / 0.30 % at 0.5 / 0.25); with numerics.viscous_merge 3.15 % (1.43 / 0.63 %):
-    # one RKL2 sub-step over dt damps the stiff modes of the wall layers less than two
-    # over dt/2. Dropping the owed half-step (the first half over dt/2 only): 18 %.
-    # With numerics.viscous_sts = rkl1 (0.70x the applications): 1.43 % unmerged,
-    # 1.90 % merged (the Legendre polynomial damps the stiff wall modes more than RKL2's).
+    # limit here. The tolerances: RK4's is its spatial error with room; the split
+    # integrators' is wider, their error falling with cfl towards RK4's; with
+    # numerics.viscous_merge wider again (one RKL2 sub-step over dt damps the stiff
+    # modes of the wall layers less than two over dt/2), tighter with viscous_sts = rkl1
+    # (the Legendre polynomial damps them more than RKL2's); dropping the owed
+    # half-step (the first half over dt/2 only) fails far outside every one. The
+    # measured errors: docs/validation.md, "viscous_startup".
     local rc=0 integ merge tol sts
     for v in "rk4 false 0.005 rkl2" "rk4_rkl2 false 0.02 rkl2" "leapfrog_rkl2 false 0.02 rkl2" \
              "leapfrog_rkl2 true 0.04 rkl2" "leapfrog_rkl2 false 0.02 rkl1" "leapfrog_rkl2 true 0.025 rkl1"; do
@@ -107,9 +109,9 @@ t_poiseuille_hb() {
 }
 
 t_dambreak_water() {
-    # Front: the converged solution runs 15-23 % ahead of the experiment for
-    # 1 <= T <= 3 (the experiment's gate delays the release; see docs/validation.md):
-    # the front is held to 25 %, the residual column to 10 %.
+    # Front: the converged solution runs ahead of the experiment for 1 <= T <= 3 (the
+    # experiment's gate delays the release; the figures: docs/validation.md,
+    # "dambreak_water"): the front is held to 25 %, the residual column to 10 %.
     solve configs/dambreak_water.cfg --out "$OUT/dambreak_water" --until 0.25 &&
         "$TESTBIN/check_dambreak" "$OUT/dambreak_water" tests/data 0.25 0.10 &&
         # the series of the validation study (scripts/validate_dambreak.sh): one line per
@@ -125,9 +127,10 @@ t_dambreak_water() {
 t_surface_shift() {
     # the surge of the water dam break (a/20, t = 0.3 s, the stability map's scene) is a
     # sheet a few particles thick, all of them on the free surface: with the shifting of
-    # model.md (zero there) 4.2 % of its particles end with a neighbour closer than
-    # 0.5 dx (measured); with numerics.surface_shift = tangential (the default) the tangential part of
-    # the shift is kept there too, and the sheet stays free of clumps (held to 1 %)
+    # model.md (zero there) several per cent of its particles end with a neighbour
+    # closer than 0.5 dx (printed, not checked); with numerics.surface_shift = tangential
+    # (the default) the tangential part of the shift is kept there too, and the sheet
+    # stays free of clumps (held to 1 %). The figures: docs/validation.md, "surface_shift".
     local m line rc=0 cf
     for m in zero tangential; do
         solve configs/dambreak_water.cfg --out "$OUT/surface_shift_$m" --dx 0.0028575 --until 0.3 \
@@ -334,8 +337,8 @@ t_blowup() {
 
 t_wall_clamp() {
     # a thin sheet (2 rows) thrown at the floor of the tank at 2 m/s: without the clamp
-    # 26 particle records of 17 snapshots are inside a wall (measured; 40 with
-    # numerics.surface_shift = zero); with it none, in any snapshot
+    # particle records of several snapshots are inside a wall (docs/validation.md,
+    # "wall_clamp"); with it none, in any snapshot
     solve configs/hydrostatic.cfg --out "$OUT/wall_clamp" --until 0.15 --set output.interval=0.01 \
         --set fluid.liquid.y0=0.05 --set fluid.liquid.y1=0.07 --set fluid.liquid.v0=-2 --set material.mu=0.01 &&
         echo "  $(grep wall_clamps "$OUT/wall_clamp/timing.txt") (particles put back)" &&

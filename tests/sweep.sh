@@ -106,7 +106,7 @@ start_driver() { # results-dir output-file [args]
 checkpoints() { ls "$1"/test_tiny/*/checkpoint_*.h5 2>/dev/null | sort; }
 
 wait_checkpoints() { # results-dir driver-pid n: wait until the runs wrote n new checkpoints
-    # (progress, not wall time: the runs take 3 s on one machine and 10 s on another)
+    # (progress, not wall time: how long the runs take differs severalfold between machines)
     local r=$1 pid=$2 n=$3 before seen i
     before=$(checkpoints "$r"); seen=$before
     for i in $(seq 1200); do
@@ -503,7 +503,7 @@ slurm)
     # the sweep as a job array; one task scancelled while its solver runs
     start_driver "$r" "$r/run1.out" --launcher slurm --time-limit 5
     wait_checkpoints "$r" $DRIVER 2 || { say "no progress:"; cat "$r/run1.out"; tail -n 5 "$W"/slurm-daemons/log/*.log; exit 1; }
-    # the victim: a running task of the slow cases (dx 1 cm, H0 and H2; F at 2 cm ends in under 1 s)
+    # the victim: a running task of the slow cases (dx 1 cm, H0 and H2; F at 2 cm ends too soon)
     victim=""
     for _ in $(seq 600); do
         for c in H0 H2; do

@@ -107,4 +107,9 @@ int slurm_sync(struct db *db, struct driver *dr, int quiet);
 /* 1 if the database has cases submitted to Slurm and still running */
 int slurm_has_running(struct db *db);
 
+/* The paths of STUDY arg and its database, opened: 0, or the exit status after a
+ * message (no database yet: SWEEP_EXIT_INPUT; cannot open it: SWEEP_EXIT_RUNTIME).
+ * For status and sync, which need an existing one (sweep_status.c). */
+int sweep_open_db(const struct sweep_opts *o, const char *arg, struct sweep_paths *p, struct db **d);
+
 #endif

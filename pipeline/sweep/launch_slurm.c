@@ -790,19 +790,10 @@ const struct launcher launcher_slurm = {
 int sweep_sync(const struct sweep_opts *o, const char *arg)
 {
     struct sweep_paths p;
-    if (sweep_paths(o, arg, 0, &p))
-        return SWEEP_EXIT_INPUT;
-    if (!path_exists(p.db)) {
-        fprintf(stderr, "dfsph-sweep: %s: no such database; create it with `dfsph-sweep init %s [PRESET]`\n", p.db,
-                arg);
-        return SWEEP_EXIT_INPUT;
-    }
     struct db *d;
-    if (db_open(p.db, 0, &d)) {
-        fprintf(stderr, "dfsph-sweep: %s\n", d->err);
-        db_close(d);
-        return SWEEP_EXIT_RUNTIME;
-    }
+    int open_rc = sweep_open_db(o, arg, &p, &d);
+    if (open_rc)
+        return open_rc;
     int k = slurm_sync(d, NULL, 0);
     if (k < 0) {
         fprintf(stderr, "dfsph-sweep: %s\n", d->err);

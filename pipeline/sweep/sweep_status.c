@@ -16,22 +16,30 @@
 
 #include "launch.h"
 
-int sweep_status(const struct sweep_opts *o, const char *arg)
+int sweep_open_db(const struct sweep_opts *o, const char *arg, struct sweep_paths *p, struct db **d)
 {
-    struct sweep_paths p;
-    if (sweep_paths(o, arg, 0, &p))
+    if (sweep_paths(o, arg, 0, p))
         return SWEEP_EXIT_INPUT;
-    if (!path_exists(p.db)) {
-        fprintf(stderr, "dfsph-sweep: %s: no such database; create it with `dfsph-sweep init %s [PRESET]`\n", p.db,
+    if (!path_exists(p->db)) {
+        fprintf(stderr, "dfsph-sweep: %s: no such database; create it with `dfsph-sweep init %s [PRESET]`\n", p->db,
                 arg);
         return SWEEP_EXIT_INPUT;
     }
-    struct db *d;
-    if (db_open(p.db, 0, &d)) {
-        fprintf(stderr, "dfsph-sweep: %s\n", d->err);
-        db_close(d);
+    if (db_open(p->db, 0, d)) {
+        fprintf(stderr, "dfsph-sweep: %s\n", (*d)->err);
+        db_close(*d);
         return SWEEP_EXIT_RUNTIME;
     }
+    return 0;
+}
+
+int sweep_status(const struct sweep_opts *o, const char *arg)
+{
+    struct sweep_paths p;
+    struct db *d;
+    int open_rc = sweep_open_db(o, arg, &p, &d);
+    if (open_rc)
+        return open_rc;
     /* cases on Slurm: their tasks' files and squeue's view first (launch_slurm.c) */
     if (slurm_has_running(d) && slurm_sync(d, NULL, 1) < 0)
         fprintf(stderr, "dfsph-sweep: %s (the Slurm tasks were not synchronised)\n", d->err);

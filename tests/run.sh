@@ -417,6 +417,7 @@ t_sweep_term() { tests/sweep.sh "$BIN" "$OUT/sweep" term; }
 t_sweep_concurrent() { tests/sweep.sh "$BIN" "$OUT/sweep" concurrent; }
 t_sweep_failed() { tests/sweep.sh "$BIN" "$OUT/sweep" failed; }
 t_sweep_stale() { tests/sweep.sh "$BIN" "$OUT/sweep" stale; }
+t_sweep_import() { tests/sweep.sh "$BIN" "$OUT/sweep" import; }
 # the Slurm launcher against a real single-node Slurm started for the test (skips, exit 77, if it cannot start)
 t_slurm() { tests/sweep.sh "$BIN" "$OUT/sweep" slurm; }
 
@@ -516,7 +517,7 @@ t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty";
 
 ALL=(kernel neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
      poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
-     faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale slurm metrics post_errors post_study
+     faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import slurm metrics post_errors post_study
      post_run post_uncertainty gci golden_check work_share)
 
 # ---------------------------------------------------------------- driver

@@ -17,6 +17,11 @@
 #                                    failed with the solver's message, the others finish; --retries
 #   sweep.sh BIN WORKDIR stale       a 'running' case whose driver pid now names another process is
 #                                    resumed; one whose directory a solver still holds is waited for
+#   sweep.sh BIN WORKDIR import      the done runs of one study adopted by another (import): the cases
+#                                    of the same resolved configuration done with the same bytes and
+#                                    attempts, the others pending and run by `run`; a second import
+#                                    changes nothing; a killed import's leftovers recovered; a foreign
+#                                    run directory left alone; bad arguments exit 2
 #   sweep.sh BIN WORKDIR slurm       --launcher slurm against a real single-node Slurm started for the
 #                                    test (tests/slurm_local.sh): bad options; a sweep as a job array,
 #                                    one task scancelled mid-run, resubmitted: every case done exactly
@@ -539,6 +544,68 @@ slurm)
     check "the database was only written here: the tasks wrote task.status and status files" \
         test "$(ls "$r"/test_tiny/*/task.status | wc -l)" = 3
     no_solvers_left "$r" || fail=$((fail + 1))
+    exit $fail
+    ;;
+import)
+    reference
+    r=$W/import; rm -rf "$r"; mkdir -p "$r"
+    # another study: F and H0 as test_tiny's (the same resolved configurations), H2's outlet moved
+    sed -e 's/value = 0.02;/value = 0.03;/' "$STUDY" >"$r/tiny2.cfg"
+    "$SWEEP" init "$r/tiny2.cfg" --results "$r" >/dev/null || { say "init tiny2 failed"; exit 1; }
+    db=$r/tiny2.db
+    out=$("$SWEEP" import "$db" "$W/ref/test_tiny.db" 2>&1); rc=$?
+    say "$(tail -n 1 <<<"$out")"
+    check "import: exit 0, F and H0 imported, H2 (another outlet) not" bash -c \
+        "[ $rc -eq 0 ] && grep -q '2 imported, 1 without' <<<'$out'"
+    st=$(sqlite3 "$db" "SELECT group_concat(id || '=' || status, ' ') FROM (SELECT id, status FROM cases ORDER BY seq)")
+    say "states: $st"
+    check "F, H0 done; H2 pending" test "$st" = "F=done H0=done H2=pending"
+    ok=0
+    for c in F H0; do
+        cmp -s "$W/ref/test_tiny/$c/final.h5" "$r/tiny2/$c/final.h5" &&
+            cmp -s "$W/ref/test_tiny/$c/monitors.h5" "$r/tiny2/$c/monitors.h5" || ok=1
+    done
+    check "F, H0: final.h5 and monitors.h5 the bytes of test_tiny's" test $ok -eq 0
+    check "the source named in RUN_DIR/imported" grep -qx "case H0" "$r/tiny2/H0/imported"
+    a=$(sqlite3 "$W/ref/test_tiny.db" "SELECT group_concat(n || outcome || coalesce(exit_code, ''), ' ') FROM attempts WHERE case_id = 'F'")
+    b=$(sqlite3 "$db" "SELECT group_concat(n || outcome || coalesce(exit_code, ''), ' ') FROM attempts WHERE case_id = 'F'")
+    w=$(sqlite3 "$db" "SELECT (SELECT wall_s FROM cases WHERE id = 'F') = (SELECT wall_s FROM ref.cases WHERE id = 'F')" \
+        -cmd "ATTACH '$W/ref/test_tiny.db' AS ref")
+    check "F's attempts ($b) and wall_s those of the source ($a)" bash -c "[ -n '$a' ] && [ '$a' = '$b' ] && [ '$w' = 1 ]"
+    out=$("$SWEEP" import "$db" "$W/ref/test_tiny.db" 2>&1); rc=$?
+    check "a second import: exit 0, nothing imported" bash -c "[ $rc -eq 0 ] && grep -q ' 0 imported' <<<'$out'"
+    "$SWEEP" run "$db" -j 1 >"$r/run.out" 2>&1; rc=$?
+    check "run: exit 0, only H2 started" bash -c \
+        "[ $rc -eq 0 ] && [ \$(grep -c ' start ' '$r/run.out') -eq 1 ] && grep -q 'start  *H2 ' '$r/run.out'"
+    integrity "$db" || fail=$((fail + 1))
+
+    # a killed import: a half copy left in RUN_DIR.import, and a copy renamed into place
+    # before its commit
+    "$SWEEP" init "$r/tiny2.cfg" --results "$r/k" >/dev/null || { say "init failed"; exit 1; }
+    mkdir -p "$r/k/tiny2/F.import"; echo partial >"$r/k/tiny2/F.import/final.h5"
+    cp -r "$W/ref/test_tiny/H0" "$r/k/tiny2/H0"; rm -f "$r/k/tiny2/H0/sweep.lock"
+    printf 'database %s\ncase H0\nrun_dir %s\n' "$W/ref/test_tiny.db" "$W/ref/test_tiny/H0" >"$r/k/tiny2/H0/imported"
+    out=$("$SWEEP" import "$r/k/tiny2.db" "$W/ref/test_tiny.db" 2>&1); rc=$?
+    say "$(tail -n 1 <<<"$out")"
+    check "after a kill: F copied afresh over its half copy, H0 recorded in place" bash -c \
+        "[ $rc -eq 0 ] && grep -q '2 imported' <<<'$out' && [ ! -e '$r/k/tiny2/F.import' ] &&
+         cmp -s '$W/ref/test_tiny/F/final.h5' '$r/k/tiny2/F/final.h5' && cmp -s '$W/ref/test_tiny/H0/final.h5' '$r/k/tiny2/H0/final.h5'"
+    # a run directory of another origin where a matching case would go
+    "$SWEEP" init "$STUDY" --results "$r/f" >/dev/null || { say "init failed"; exit 1; }
+    mkdir -p "$r/f/test_tiny/H2"; echo mine >"$r/f/test_tiny/H2/notes.txt"
+    out=$("$SWEEP" import "$r/f/test_tiny.db" "$W/ref/test_tiny.db" 2>&1); rc=$?
+    say "$(tail -n 1 <<<"$out")"
+    check "a run directory of another origin: left alone, its file kept, the case pending" bash -c \
+        "[ $rc -eq 0 ] && grep -q 'left alone' <<<'$out' && [ \"\$(cat '$r/f/test_tiny/H2/notes.txt')\" = mine ] &&
+         [ \"\$(sqlite3 '$r/f/test_tiny.db' \"SELECT status FROM cases WHERE id = 'H2'\")\" = pending ]"
+
+    # bad arguments: exit 2, nothing written
+    before=$(sqlite3 "$db" "SELECT group_concat(id || status || attempts, ' ') FROM cases")
+    for args in "import $db" "import $db $r/none.db" "import $db $db"; do
+        out=$("$SWEEP" $args 2>&1); rc=$?
+        check "dfsph-sweep $(sed "s|$r|W|g" <<<"$args"): exit 2 ($(head -n 1 <<<"$out" | sed "s|$r|W|g" | cut -c1-80))" test $rc -eq 2
+    done
+    check "the database unchanged by them" test "$(sqlite3 "$db" "SELECT group_concat(id || status || attempts, ' ') FROM cases")" = "$before"
     exit $fail
     ;;
 *) echo "unknown sweep test $WHAT"; exit 2 ;;

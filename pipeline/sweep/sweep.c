@@ -28,6 +28,10 @@ static const char usage[] =
     "                          none is left; run it again after any interruption to resume\n"
     "  status STUDY            one line per case: status, progress, elapsed, ETA, errors\n"
     "                          (with Slurm tasks: syncs first)\n"
+    "  import STUDY FROM       adopt the done runs of another study (FROM: its name or\n"
+    "                          database) for the cases of STUDY never started whose resolved\n"
+    "                          configuration is the same text: their run directories copied,\n"
+    "                          their outcomes recorded; nothing is run\n"
     "  sync STUDY              record the Slurm tasks' status files and squeue's view (sacct's\n"
     "                          where accounting works) in the database, in one transaction\n"
     "\n"
@@ -254,15 +258,18 @@ int main(int argc, char **argv)
         }
     }
     if (n_pos == 0)
-        return bad_usage("no COMMAND given (plan, init, run, status, sync)", NULL);
+        return bad_usage("no COMMAND given (plan, init, run, status, import, sync)", NULL);
     const char *cmd = pos[0];
     int takes_preset = strcmp(cmd, "init") == 0 || strcmp(cmd, "plan") == 0;
+    int is_import = strcmp(cmd, "import") == 0;
     if (strcmp(cmd, "init") && strcmp(cmd, "plan") && strcmp(cmd, "run") && strcmp(cmd, "status") &&
-        strcmp(cmd, "sync"))
-        return bad_usage("unknown command (plan, init, run, status, sync)", cmd);
+        strcmp(cmd, "sync") && !is_import)
+        return bad_usage("unknown command (plan, init, run, status, import, sync)", cmd);
     if (n_pos < 2)
         return bad_usage("no STUDY given", NULL);
-    if (n_pos > (takes_preset ? 3 : 2))
+    if (is_import && n_pos < 3)
+        return bad_usage("import needs the study to import from: dfsph-sweep import STUDY FROM", NULL);
+    if (n_pos > (takes_preset || is_import ? 3 : 2))
         return bad_usage("too many arguments", pos[n_pos - 1]);
     if (!takes_preset && o.force)
         return bad_usage("--force is an option of init", NULL);
@@ -285,5 +292,7 @@ int main(int argc, char **argv)
         return sweep_run(&o, pos[1]);
     if (strcmp(cmd, "sync") == 0)
         return sweep_sync(&o, pos[1]);
+    if (is_import)
+        return sweep_import(&o, pos[1], pos[2]);
     return sweep_status(&o, pos[1]);
 }

@@ -8,6 +8,8 @@
  *   run     (sweep_run.c)     claim cases, run dfsph-solve on each, record outcomes
  *   status  (sweep_status.c)  one line per case and the overall progress
  *   sync    (launch_slurm.c)  the Slurm tasks' status files and Slurm's view into the database
+ *   import  (sweep_import.c)  the done runs of another study with the same resolved
+ *                             configuration, adopted by cases never started (no run)
  *
  * The states of a case (docs/architecture.md, "States of a case"):
  *   pending --claim--> running --exit 0--> done
@@ -15,6 +17,7 @@
  *                              --exit 1/2/3, a crash--> failed (--retries R: claimable again while
  *                                                       failures <= R, never for exit 2)
  *                              --its driver gone and the run directory unlocked--> interrupted
+ *   import: pending (never started) --a done run of the same configuration copied--> done
  *   init: pending, or failed (exit_code 2) when the solver refuses the case's configuration.
  *   --launcher slurm (launch_slurm.c): a claimed case is submitted as a task (host 'slurm:JOB_TASK');
  *   sync records its end from RUN_DIR/task.status (the same outcomes), or interrupted when the task
@@ -62,6 +65,7 @@ int sweep_init(const struct sweep_opts *o, const char *study, const char *preset
 int sweep_run(const struct sweep_opts *o, const char *study);
 int sweep_status(const struct sweep_opts *o, const char *study);
 int sweep_sync(const struct sweep_opts *o, const char *study); /* launch_slurm.c */
+int sweep_import(const struct sweep_opts *o, const char *study, const char *from); /* sweep_import.c */
 /* Slurm's time formats (MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS) in seconds; -1 if not one */
 double slurm_time_seconds(const char *s);
 

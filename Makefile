@@ -9,6 +9,7 @@
 #   make test-valgrind   the fast tests under valgrind memcheck (tests/valgrind.sh)
 #   make catalogue       docs/bad-inputs.md from the tests that try bad inputs
 #   make validate-poiseuille   convergence of the three Poiseuille flows (reports/validation/)
+#   make validate-slot   the outlet as a slot: the debris's discharge at 4-32 particles across
 #   make stability-map   where the scheme fails: variants x 3 scenes, classified (reports/validation/)
 #   make validate-dambreak   Bingham block (cut-off, resolution) and Martin & Moyce (reports/validation/)
 #   make validate-flume  the flume metrics at four resolutions: observed order, GCI; I25-H2 also with the
@@ -114,7 +115,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -234,6 +235,9 @@ docs: $(BIN)/dfsph-solve
 # written into its section of reports/validation/report.md
 validate-poiseuille: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_poiseuille.sh
+
+validate-slot: all
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_slot.sh
 
 stability-map: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/stability_map.sh

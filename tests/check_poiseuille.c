@@ -21,8 +21,11 @@
  * forms above hold with 2 d for d (the per-solid wall condition's test).
  *
  * Reports the L2 error sqrt(sum (u - u_exact)^2 / sum u_exact^2) over the fluid
- * particles and fails above TOL (default 0.02).
+ * particles and fails above TOL (default 0.02), and prints the discharge per unit width
+ * against the closed form's (what an outlet of that height would pass: configs/studies/
+ * conv_slot.cfg).
  */
+#include "hb_slot.h"
 #include "testutil.h"
 
 static double exact(const struct params *p, double s, double d)
@@ -30,11 +33,7 @@ static double exact(const struct params *p, double s, double d)
     const double g = p->gx, rho = p->rho0;
     if (p->rheo.model == RHEO_NEWTONIAN)
         return g * rho / p->rheo.mu * s * (d - s) / 2.0;
-    const double n = p->rheo.n, a = rho * g / p->rheo.k, L = d / 2.0 - p->rheo.tau_y / (rho * g);
-    if (L <= 0)
-        return 0.0;
-    double sc = s < L ? s : L;
-    return pow(a, 1.0 / n) * n / (n + 1.0) * (pow(L, (n + 1.0) / n) - pow(L - sc, (n + 1.0) / n));
+    return hb_slot_velocity(rho * g, p->rheo.tau_y, p->rheo.k, p->rheo.n, s, d);
 }
 
 static double exact_transient(const struct params *p, double s, double d, double t)
@@ -100,6 +99,24 @@ int main(int argc, char **argv)
     printf("check_poiseuille: %s%s%s, t = %g s, %d particles, %.0f across, u_max = %.5g m/s (exact %.5g)\n",
            p->scene, transient ? " (start-up)" : "", half ? " (half channel: one plate free-slip)" : "", pf.t, nf,
            (y1 - y0) / p->dx, umax, uemax);
+    /* the discharge per unit width, q = the mean of u over the channel times its width
+     * (the particles stay on their lattice, so each stands for the same area), against
+     * the closed form's integral (Simpson, 2000 intervals): what an outlet passes */
+    double q = 0.0, qe = 0.0;
+    for (int i = 0; i < pf.n; i++)
+        if (pf.kind[i] == 0)
+            q += pf.u[i];
+    q *= (y1 - y0) / (nf > 0 ? nf : 1);
+    const int m = 2000;
+    for (int k = 0; k <= m; k++) {
+        double y = (y1 - y0) * k / m, s = free_lo ? (y1 - y0) - y : y;
+        if (s > d - s)
+            s = d - s;
+        double w = (k == 0 || k == m) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+        qe += w * (transient ? exact_transient(p, s, d, pf.t) : exact(p, s, d));
+    }
+    qe *= (y1 - y0) / m / 3.0;
+    printf("  discharge q = %.5g m^2/s (closed form %.5g): error %+.2f %%\n", q, qe, 100.0 * (q - qe) / qe);
     int fail = check_le("L2 error of u_x against the closed form", sqrt(num / den), tol);
     fail += check_le("max |u_y| / u_max (exact 0)", vmax / uemax, 0.01);
     pfile_free(&pf);

@@ -34,6 +34,7 @@ integrator_opts() {
 # ---------------------------------------------------------------- the tests
 
 t_kernel() { "$TESTBIN/test_kernel"; }
+t_hb_slot() { "$TESTBIN/test_hb_slot"; }
 t_neighbour() { "$TESTBIN/test_neighbour"; }
 t_input_errors() { tests/input_errors.sh "$BIN" "$OUT/input_errors"; }
 # the command line of the three programs: --opt VALUE and --opt=VALUE, unknown options,
@@ -515,7 +516,7 @@ t_work_share() {
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
-ALL=(kernel neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
+ALL=(kernel hb_slot neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
      poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import slurm metrics post_errors post_study
      post_run post_uncertainty gci golden_check work_share)

@@ -64,13 +64,5 @@ rev=$(git rev-parse --short HEAD 2>/dev/null || echo '?')
     echo "|---|---:|---:|---:|---:|---:|---:|---:|"
     cat "$tmp/rows.md"
 } >"$REF/fast_theta25_vs_study.md"
-{
-    echo "commit = $rev (this table); solver = $(cat "$RESULTS"/fast_theta25/*/status 2>/dev/null |
-        awk '$1 == "code_version" { print $2 }' | sort -u | paste -sd ' ') (the runs' code_version)"
-    echo "machine = $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')"
-    echo "runs = one at a time, 2 threads (dfsph-sweep run -j 1 --threads 2)"
-    sqlite3 -separator ' ' "$DB" "SELECT 'case ' || id || ' ' || status || ' wall_s = ' || printf('%.0f', wall_s) ||
-        ' attempts = ' || attempts FROM cases WHERE in_study = 1 ORDER BY seq"
-    echo "wall_s = $(sqlite3 "$DB" "SELECT printf('%.0f', sum(wall_s)) FROM cases WHERE in_study = 1")"
-} >"$REF/fast_theta25.txt"
+reference_provenance fast_theta25 "$REF/fast_theta25.txt"
 cat "$REF/fast_theta25_vs_study.md" "$REF/fast_theta25.txt"

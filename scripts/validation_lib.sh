@@ -25,6 +25,24 @@ run_study() {
         { echo "$(basename "$0"): dfsph-sweep run $1 ended with $st (75: interrupted, run again)"; exit $st; }
 }
 
+# reference_provenance STUDY FILE: for a set of runs committed in docs/reference/, the
+# commit of the table, the code version of the runs, the machine, and each case's
+# status, wall time and attempts with their sum as `wall_s = N` (the study's database
+# in RESULTS).
+reference_provenance() {
+    local db=$RESULTS/$1.db rev
+    rev=$(git rev-parse --short HEAD 2>/dev/null || echo '?')
+    {
+        echo "commit = $rev (this table); solver = $(cat "$RESULTS/$1"/*/status 2>/dev/null |
+            awk '$1 == "code_version" { print $2 }' | sort -u | paste -sd ' ') (the runs' code_version)"
+        echo "machine = $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')"
+        echo "runs = one at a time, 2 threads (dfsph-sweep run -j 1 --threads 2)"
+        sqlite3 -separator ' ' "$db" "SELECT 'case ' || id || ' ' || status || ' wall_s = ' || printf('%.0f', wall_s) ||
+            ' attempts = ' || attempts FROM cases WHERE in_study = 1 ORDER BY seq"
+        echo "wall_s = $(sqlite3 "$db" "SELECT printf('%.0f', sum(wall_s)) FROM cases WHERE in_study = 1")"
+    } >"$2"
+}
+
 # Each script writes one section of the report between "<!-- NAME:begin" and
 # "<!-- NAME:end -->" lines and leaves the other sections alone.
 #

@@ -41,10 +41,12 @@ int main(int argc, char **argv)
                 bar = &p->solids[b];
         if (!bar || bar->y0 <= 0.0) {
             fprintf(stderr, "outlet_head: %s: no enabled solid 'barrier' with an outlet (y0 > 0)\n", argv[k]);
+            pfile_free(&pf);
             return 2;
         }
         if (p->rheo.model != RHEO_HERSCHEL_BULKLEY) {
             fprintf(stderr, "outlet_head: %s: the closed form is for a Herschel-Bulkley material\n", argv[k]);
+            pfile_free(&pf);
             return 2;
         }
         const double hc = bar->y0, len = bar->x1 - bar->x0, band = 0.03;

@@ -35,6 +35,25 @@ integrator_opts() {
 
 t_kernel() { "$TESTBIN/test_kernel"; }
 t_hb_slot() { "$TESTBIN/test_hb_slot"; }
+# tests/outlet_head.c on a block at rest against the barrier (1 cm, t = 0, hydrostatic
+# start): the mean pressure of the particles below the 2 cm outlet, at y = 0.5 and 1.5 cm
+# under a 10 cm column, is rho0 g cos(theta) (0.1 - 0.01) = 925.8 Pa; no fluid downstream,
+# so no gradient and no closed-form flow; the block beyond the barrier: the reverse
+t_outlet_head() {
+    local blk=(--dx 0.01 --until 0.001 --set output.interval=0.001 --set fluid.debris.y1=0.1)
+    solve flume --out "$OUT/oh_up" "${blk[@]}" --set fluid.debris.x0=1.50 --set fluid.debris.x1=1.60 &&
+        solve flume --out "$OUT/oh_down" "${blk[@]}" --set fluid.debris.x0=1.65 --set fluid.debris.x1=1.75 || return 1
+    "$TESTBIN/outlet_head" "$OUT/oh_up/snap_000000.h5" "$OUT/oh_down/snap_000000.h5" | awk '
+        BEGIN { pe = 1157 * 9.81 * cos(25 * atan2(1, 1) / 45) * 0.09 }
+        /^#/ { next }
+        { n++; pu[n] = $2; pd[n] = $3; G[n] = $4; q[n] = $8 }
+        END {
+            e1 = (pu[1] - pe) / pe; e2 = (pd[2] - pe) / pe
+            printf "block upstream: p_up %.1f Pa (hydrostatic %.1f: %+.3f %%), G %g, q_slot %g\n", pu[1], pe, 100 * e1, G[1], q[1]
+            printf "block downstream: p_down %.1f Pa (%+.3f %%), p_up %g, G %g\n", pd[2], 100 * e2, pu[2], G[2]
+            ok = n == 2 && e1 * e1 < 2.5e-5 && e2 * e2 < 2.5e-5 && G[1] == 0 && q[1] == 0 && pd[1] == 0 && pu[2] == 0 && G[2] == 0
+            printf "tolerance 0.5 %%: %s\n", ok ? "ok" : "FAIL"; exit !ok }'
+}
 t_neighbour() { "$TESTBIN/test_neighbour"; }
 t_input_errors() { tests/input_errors.sh "$BIN" "$OUT/input_errors"; }
 # the command line of the three programs: --opt VALUE and --opt=VALUE, unknown options,
@@ -516,7 +535,7 @@ t_work_share() {
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
-ALL=(kernel hb_slot neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
+ALL=(kernel hb_slot outlet_head neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
      poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import slurm metrics post_errors post_study
      post_run post_uncertainty gci golden_check work_share)

@@ -3,7 +3,8 @@
 # LD_PRELOAD shim TESTBIN/faultshim.so (tests/faultshim.c), and check what is left.
 #
 #   faults.sh BIN TESTBIN WORKDIR [solver|sweep|post ...]   (default: all three; post needs
-#                                                           sweep's reference; sweep_init: init only)
+#                                                           sweep's reference; sweep_init: init only;
+#                                                           sweep_import: import only)
 #
 # For each site, an undisturbed run first counts the site's write calls (write,
 # pwrite, writev, fsync, fdatasync, ftruncate, rename, fflush/fclose of a stream:
@@ -25,7 +26,7 @@
 # Sites: the solver's checkpoint, monitors, snapshot (snap_*.h5, snapshots.xmf),
 # final and config (config.resolved.cfg) files on a 0.1 s flume at dx = 2 cm;
 # dfsph-sweep run's database (its -wal and -shm too) on a 3-case study of 0.04 s, and
-# init's;
+# init's, and import's (the copied run directories and the database);
 # dfsph-post's database (and its table files) on that study's results.
 #
 # Then, one or two representative calls each (not in turn):
@@ -553,6 +554,52 @@ post_site() { # site glob
     [ $ok -eq 0 ] || fail=1
 }
 
+# dfsph-sweep import: the undisturbed sweep's runs adopted by a second database of the
+# same study; every write of the import (the copies, their `imported` files, the
+# renames, the database) fails in turn. Left: exit 1 naming the file, integrity ok, no
+# case but done or pending, no RUN_DIR.import once a rerun of the import (without the
+# fault) has exited 0; then every case done with the bytes of the undisturbed sweep.
+sweep_import_site() {
+    local S; S=$(STUDY_FILE)
+    local src=$W/sweep/ref/faults_tiny.db base=$W/sweep/import r i n st why msg ok=0 nf=0
+    [ -f "$src" ] || { say "import: needs the sweep part's reference  FAIL"; fail=1; return; }
+    rm -rf "$base"*
+    "$SWEEP" init "$S" --results "$base.count" >/dev/null 2>&1 || { say "import: init failed  FAIL"; fail=1; return; }
+    with_shim "*/sweep/import.count/*" 0 "$base.count" "$SWEEP" import "$base.count/faults_tiny.db" "$src" \
+        >"$base.count.out" 2>&1 || { say "import: the counting run failed: $(tail -2 "$base.count.out")  FAIL"; fail=1; return; }
+    n=$(calls_of "$base.count")
+    local idx; idx=$(sample "$n" | tr '\n' ' ')
+    for i in $idx; do
+        r=$base.$i
+        "$SWEEP" init "$S" --results "$r" >/dev/null 2>&1 || { say "import: init failed  FAIL"; fail=1; return; }
+        with_shim "*/sweep/import.$i/*" "$i" "$r" "$SWEEP" import "$r/faults_tiny.db" "$src" >"$r.out" 2>"$r.err"; st=$?
+        why=""
+        [ "$(failed_of "$r")" -eq 1 ] || why="call $i not reached ($(calls_of "$r") calls); "
+        why+=$(bad_exit $st "$r.err" "$(failed_file "$r")")
+        local db=$r/faults_tiny.db ic left
+        ic=$(q "$db" "PRAGMA integrity_check")
+        [ "$ic" = ok ] || why+=" integrity_check: $ic"
+        left=$(q "$db" "SELECT group_concat(id || ' ' || status, ', ') FROM (SELECT id, status FROM cases ORDER BY seq)")
+        [ -z "$(q "$db" "SELECT id FROM cases WHERE status NOT IN ('done', 'pending')")" ] || why+=" a case neither done nor pending;"
+        "$SWEEP" import "$db" "$src" >"$r.rerun" 2>&1 || why+=" import again: $(tail -1 "$r.rerun")"
+        [ "$(q "$db" "SELECT count(*) FROM cases WHERE status = 'done'")" = 3 ] || why+=" not every case done after the rerun;"
+        ls -d "$r"/faults_tiny/*.import >/dev/null 2>&1 && why+=" a RUN_DIR.import left;"
+        local c
+        for c in F H0 H2; do
+            cmp -s "$W/sweep/ref/faults_tiny/$c/final.h5" "$r/faults_tiny/$c/final.h5" || why+=" $c/final.h5 differs;"
+        done
+        msg=$(grep -m1 -E "^dfsph-sweep: " "$r.err" | sed 's/^dfsph-sweep: //' | sed "s|$W/||g" | cut -c1-150)
+        if [ -z "$why" ]; then
+            say "import call $i ($(failed_call "$r")): exit 1 \"$msg\"; left: $left; import again: all done, the same bytes  ok"
+        else
+            say "import call $i ($(failed_call "$r")): exit $st \"$msg\": $why  FAIL"; ok=1
+        fi
+        nf=$((nf + 1))
+    done
+    say "== sweep import: $n calls ($(kinds "$base.count")), $nf failed in turn (calls $idx)$([ $ok -eq 0 ] && echo "  ok" || echo "  FAIL")"
+    [ $ok -eq 0 ] || fail=1
+}
+
 post_part() {
     [ -f "$W/sweep/ref/faults_tiny.db" ] || { say "post: needs the sweep part's reference  FAIL"; fail=1; return; }
     mkdir -p "$W/post"; rm -rf "$W/post/"*
@@ -564,8 +611,14 @@ post_part() {
 for p in "${PARTS[@]}"; do
     case $p in
     solver) solver_part ;;
-    sweep) sweep_part; sweep_init_site; sweep_files ;;
+    sweep) sweep_part; sweep_init_site; sweep_import_site; sweep_files ;;
     sweep_init) mkdir -p "$W/sweep"; write_study; sweep_init_site ;;
+    sweep_import)
+        mkdir -p "$W/sweep"; write_study
+        [ -f "$W/sweep/ref/faults_tiny/H2/final.h5" ] ||
+            { "$SWEEP" init "$(STUDY_FILE)" --results "$W/sweep/ref" && "$SWEEP" run "$(STUDY_FILE)" --results "$W/sweep/ref" \
+                -j 1 --threads 1; } >"$W/sweep/ref.out" 2>&1 || { say "reference sweep failed  FAIL"; exit 1; }
+        sweep_import_site ;;
     post) post_part ;;
     *) say "unknown part $p"; exit 2 ;;
     esac

@@ -144,6 +144,36 @@ static int remove_tree(const char *dir)
     return rmdir(dir) == 0 ? rc : -1;
 }
 
+/* Write text into the new file `to`, fsync'ed. Not file_write_atomic: the file is
+ * written into the staged RUN_DIR.import, which nobody reads before its rename, and
+ * the directory is fsync'ed once after it (a failure of that fsync is an error here;
+ * file_write_atomic would pass over its own). 0 or -1 with errno. */
+static int write_new_file(const char *to, const char *text)
+{
+    int out = open(to, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (out < 0)
+        return -1;
+    size_t len = strlen(text), off = 0;
+    int rc = 0;
+    while (off < len) {
+        ssize_t w = write(out, text + off, len - off);
+        if (w < 0) {
+            if (errno == EINTR)
+                continue;
+            rc = -1;
+            break;
+        }
+        off += (size_t)w;
+    }
+    if (rc == 0 && fsync(out) != 0)
+        rc = -1;
+    int e = errno;
+    if (close(out) != 0 && rc == 0)
+        rc = -1, e = errno;
+    errno = e;
+    return rc;
+}
+
 static int copy_file(const char *from, const char *to)
 {
     int in = open(from, O_RDONLY | O_CLOEXEC);
@@ -217,13 +247,16 @@ static int copy_run_dir(const char *from, const char *to, const char *provenance
     closedir(dd);
     if (rc)
         return -1;
-    if (!say(b, sizeof b, "%s/imported", to) || file_write_atomic(b, provenance, strlen(provenance)) != 0 || file_fsync_dir(to) != 0) {
+    if (!say(b, sizeof b, "%s/imported", to) || write_new_file(b, provenance) != 0) {
         say(msg, n, "%s: %s", b, strerror(errno));
+        return -1;
+    }
+    if (file_fsync_dir(to) != 0) {
+        say(msg, n, "%s: %s", to, strerror(errno));
         return -1;
     }
     return 0;
 }
-
 
 /* The transaction of step 2 (above). 1 recorded, 0 the case is no longer pending, -1 error (msg). */
 static int record_import(struct db *d, const char *id, const struct source_case *s, struct db *from,
@@ -447,8 +480,10 @@ int sweep_import(const struct sweep_opts *o, const char *study, const char *from
     }
     free(rows);
     source_free(src, n_src);
-    if (db_checkpoint(d) != 0)
+    if (db_checkpoint(d) != 0) { /* what was recorded is safe in the -wal file */
         fprintf(stderr, "dfsph-sweep: %s\n", d->err);
+        errors++;
+    }
     db_close(d);
     db_close(from);
     return errors ? SWEEP_EXIT_RUNTIME : SWEEP_EXIT_OK;

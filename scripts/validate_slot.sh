@@ -2,7 +2,8 @@
 # scripts/validate_slot.sh -- `make validate-slot`: the bottom outlet as a slot. The
 # flume's debris driven through a 1 cm gap between no-slip plates (the H1 outlet's
 # height) by a steady pressure gradient, at 4, 8, 16 and 32 particles across, for
-# three plug shares 2 tau_y / (G d) = 0.2, 0.4, 0.6 (configs/studies/conv_slot.cfg),
+# three plug shares 2 tau_y / (G d) = 0.2, 0.4, 0.6 (configs/studies/conv_slot.cfg; and at
+# h/dx = 1.5 instead of 2, to 16 across, configs/studies/conv_slot_h15.cfg),
 # against the closed form of plane Herschel-Bulkley Poiseuille flow (model.md §5,
 # tests/check_poiseuille.c). What it measures is what an outlet Hc/dx particles high
 # passes under a given head, whatever the flume upstream does: the resolution a
@@ -20,42 +21,54 @@ cd "$(dirname "$0")/.."
 . scripts/validation_lib.sh
 
 run_study conv_slot
+run_study conv_slot_h15
 
 T=$(mktemp -d /tmp/dfsph-val.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-db=$RESULTS/conv_slot.db
-sqlite3 "$db" "CREATE TABLE IF NOT EXISTS validation_slot (case_id TEXT PRIMARY KEY, plug REAL NOT NULL,
-               across INTEGER NOT NULL, dx_m REAL NOT NULL, q_m2_s REAL NOT NULL, q_exact_m2_s REAL NOT NULL,
-               q_err_pct REAL NOT NULL, l2 REAL NOT NULL, wall_s REAL)"
-: >"$T/all"
-for id in $(sqlite3 "$db" "SELECT id FROM cases WHERE status = 'done' ORDER BY seq"); do
-    d=$RESULTS/conv_slot/$id
-    "$TESTBIN/check_poiseuille" "$d/final.h5" 1 >"$T/out" || true
-    across=$(sed -n 's/.* particles, \([0-9]*\) across.*/\1/p' "$T/out")
-    read -r q qe err < <(sed -n 's/.*discharge q = \([^ ]*\) m^2\/s (closed form \([^)]*\)): error \([^ ]*\) %.*/\1 \2 \3/p' "$T/out")
-    l2=$(awk '/L2 error of u_x/ { for (i = 1; i <= NF; i++) if ($i == "(tolerance") print $(i - 1) }' "$T/out")
-    wall=$(awk '$1 == "wall" { print $2 }' "$d/timing.txt" 2>/dev/null || true)
-    plug=$(awk -v id="$id" 'BEGIN { sub(/^p/, "", id); sub(/-.*/, "", id); printf "%.2f", id / 100 }')
-    [ -n "$err" ] && [ -n "$l2" ] && [ -n "$across" ] || { cat "$T/out"; echo "validate_slot: no discharge for $id"; exit 1; }
-    dx=$(awk -v a="$across" 'BEGIN { printf "%.17g", 0.01 / a }')
-    sqlite3 "$db" ".parameter set @id '$id'" ".parameter set @p $plug" ".parameter set @n $across" \
-        ".parameter set @dx $dx" ".parameter set @q $q" ".parameter set @qe $qe" ".parameter set @e $err" \
-        ".parameter set @l2 $l2" ".parameter set @w ${wall:-NULL}" \
-        "INSERT OR REPLACE INTO validation_slot VALUES (@id, @p, @n, @dx, @q, @qe, @e, @l2, @w)"
-    echo "$plug $across $dx $q $qe $err $l2 ${wall:-0}" >>"$T/all"
+: >"$T/all"; : >"$T/failed"
+for st in conv_slot conv_slot_h15; do
+    db=$RESULTS/$st.db
+    sqlite3 "$db" "CREATE TABLE IF NOT EXISTS validation_slot (case_id TEXT PRIMARY KEY, plug REAL NOT NULL,
+                   across INTEGER NOT NULL, dx_m REAL NOT NULL, q_m2_s REAL NOT NULL, q_exact_m2_s REAL NOT NULL,
+                   q_err_pct REAL NOT NULL, l2 REAL NOT NULL, wall_s REAL)"
+    for id in $(sqlite3 "$db" "SELECT id FROM cases WHERE status = 'done' ORDER BY seq"); do
+        d=$RESULTS/$st/$id
+        "$TESTBIN/check_poiseuille" "$d/final.h5" 1 >"$T/out" || true
+        across=$(sed -n 's/.* particles, \([0-9]*\) across.*/\1/p' "$T/out")
+        read -r q qe err < <(sed -n 's/.*discharge q = \([^ ]*\) m^2\/s (closed form \([^)]*\)): error \([^ ]*\) %.*/\1 \2 \3/p' "$T/out")
+        l2=$(awk '/L2 error of u_x/ { for (i = 1; i <= NF; i++) if ($i == "(tolerance") print $(i - 1) }' "$T/out")
+        wall=$(awk '$1 == "wall" { print $2 }' "$d/timing.txt" 2>/dev/null || true)
+        plug=$(awk -v id="$id" 'BEGIN { sub(/^p/, "", id); sub(/-.*/, "", id); printf "%.2f", id / 100 }')
+        hdx=$(sqlite3 "$db" "SELECT config FROM cases WHERE id = '$id'" | sed -n 's/.*h_over_dx = \([0-9.]*\).*/\1/p' | head -n 1)
+        [ -n "$err" ] && [ -n "$l2" ] && [ -n "$across" ] && [ -n "$hdx" ] ||
+            { cat "$T/out"; echo "validate_slot: no discharge for $st/$id"; exit 1; }
+        dx=$(awk -v a="$across" 'BEGIN { printf "%.17g", 0.01 / a }')
+        sqlite3 "$db" ".parameter set @id '$id'" ".parameter set @p $plug" ".parameter set @n $across" \
+            ".parameter set @dx $dx" ".parameter set @q $q" ".parameter set @qe $qe" ".parameter set @e $err" \
+            ".parameter set @l2 $l2" ".parameter set @w ${wall:-NULL}" \
+            "INSERT OR REPLACE INTO validation_slot VALUES (@id, @p, @n, @dx, @q, @qe, @e, @l2, @w)"
+        echo "$hdx $plug $across $dx $q $qe $err $l2 ${wall:-0}" >>"$T/all"
+    done
+    # runs that ended in a failure (a blow-up is a result here: where the scheme stops working)
+    sqlite3 -separator ' ' "$db" "SELECT '$st', id, exit_code, replace(substr(error, 1, 160), char(10), ' ')
+                                  FROM cases WHERE status = 'failed' ORDER BY seq" >>"$T/failed"
 done
 
-awk '{ k = $1; n[k]++; A[k, n[k]] = $2; D[k, n[k]] = $3; Q[k, n[k]] = $4; QE[k, n[k]] = $5; E[k, n[k]] = $6
-       L[k, n[k]] = $7; W[k, n[k]] = $8; if (!(k in seen)) { seen[k] = 1; order[++nk] = k } }
+awk '{ k = $1 " " $2; n[k]++; H[k] = $1; P[k] = $2; A[k, n[k]] = $3; D[k, n[k]] = $4; Q[k, n[k]] = $5; QE[k, n[k]] = $6
+       E[k, n[k]] = $7; L[k, n[k]] = $8; W[k, n[k]] = $9; if (!(k in seen)) { seen[k] = 1; order[++nk] = k } }
      function abs(x) { return x < 0 ? -x : x }
      END {
-       printf "| plug share | across (Hc/dx) | dx (mm) | q (m²/s) | closed form | q error | order of \\|q error\\| | L2 of u_x | wall s |\n"
-       printf "|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+       printf "| h/dx | plug share | across (Hc/dx) | dx (mm) | q (m²/s) | closed form | q error | order of \\|q error\\| | L2 of u_x | wall s |\n"
+       printf "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
        for (j = 1; j <= nk; j++) { k = order[j]
          for (i = 1; i <= n[k]; i++) {
            p = (i > 1 && E[k, i] != 0 && E[k, i - 1] != 0) ? sprintf("%.2f", log(abs(E[k, i - 1] / E[k, i])) / log(D[k, i - 1] / D[k, i])) : "-"
-           printf "| %.1f | %d | %.4g | %.4g | %.4g | %+.1f %% | %s | %.3g | %.1f |\n", k, A[k, i], 1000 * D[k, i], Q[k, i], QE[k, i], E[k, i], p, L[k, i], W[k, i] } } }' \
+           printf "| %.1f | %.1f | %d | %.4g | %.4g | %.4g | %+.1f %% | %s | %.3g | %.1f |\n", H[k], P[k], A[k, i], 1000 * D[k, i], Q[k, i], QE[k, i], E[k, i], p, L[k, i], W[k, i] } } }' \
     "$T/all" >"$T/table"
+if [ -s "$T/failed" ]; then
+    { echo; awk '{ st = $1; id = $2; ex = $3; $1 = $2 = $3 = ""; sub(/^ +/, "")
+                   printf "- %s %s: no result, exit %s: %s\n", st, id, ex, $0 }' "$T/failed"; } >>"$T/table"
+fi
 
 # The flume's small outlets read as slots (tests/outlet_head.c): the head across the
 # outlet in the last snapshot (t = 5 s, the residual discharge's time) of the 2.5 mm
@@ -99,7 +112,8 @@ fi
     echo "share of the gap the unyielded plug takes, 2 τy / (G d); discharge per unit width q against"
     echo "the closed form's (configs/studies/conv_slot.cfg, database \`$RESULTS/conv_slot.db\`, table"
     echo "\`validation_slot\`). Hc/dx = 4 is the H1 outlet at the reference dx = 2.5 mm, 8 the H2"
-    echo "outlet. Regenerate: \`make validate-slot\`."
+    echo "outlet. The rows at h/dx = 1.5 are configs/studies/conv_slot_h15.cfg, the same to 16 across."
+    echo "Regenerate: \`make validate-slot\`."
     echo
     cat "$T/table"
     echo
@@ -125,7 +139,7 @@ echo "validate_slot: $rep"
 # of summation order moves it by round-off only, expected, not measured; the resolution
 # moves it by 9 to 60 points between neighbouring levels, h/dx or the wall treatment
 # would move it by several).
-awk '{ printf "p%02d.n%d.q_err_pct %.6g\n", 100 * $1 + 0.5, $2, $6 }' "$T/all" >"$T/values"
+awk '$1 == 2 { printf "p%02d.n%d.q_err_pct %.6g\n", 100 * $2 + 0.5, $3, $7 }' "$T/all" >"$T/values"
 printf 'p20.n4.q_err_pct abs 1\np20.n16.q_err_pct abs 1\np60.n4.q_err_pct abs 1\np60.n16.q_err_pct abs 1\n' |
     golden_pick "$T/values" >"$T/headlines"
 golden_check slot "$T/headlines"

@@ -21,7 +21,7 @@ cd "$(dirname "$0")/.."
 . scripts/validation_lib.sh
 
 run_study conv_slot
-run_study conv_slot_h15
+run_study conv_slot_h15 4   # exit 4: its thin-plug 4-across case blows up, a result here
 
 T=$(mktemp -d /tmp/dfsph-val.XXXXXX)
 trap 'rm -rf "$T"' EXIT

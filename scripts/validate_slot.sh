@@ -79,9 +79,8 @@ fi
 for st in fast_theta25 fast_theta15_35; do
     [ -f "$RESULTS/$st.db" ] || continue
     tab=$RESULTS/$st/table2.csv
-    if [ ! -f "$tab" ] || [ "$tab" -ot "$RESULTS/$st.db" ]; then
-        "$BIN/dfsph-post" "$RESULTS/$st.db" --uncertainty none --no-figures --tables "$RESULTS/$st" >/dev/null || true
-    fi
+    # always: a case may have finished since (the database's mtime does not say so in WAL mode)
+    "$BIN/dfsph-post" "$RESULTS/$st.db" --uncertainty none --no-figures --tables "$RESULTS/$st" >/dev/null || true
     for id in $(sqlite3 "$RESULTS/$st.db" "SELECT id FROM cases WHERE status = 'done' AND hc_m > 0 AND hc_m < 0.035 ORDER BY seq"); do
         d=$RESULTS/$st/$id
         last=$(ls "$d"/snap_*.h5 2>/dev/null | sort | tail -n 1)

@@ -144,6 +144,33 @@ static int remove_tree(const char *dir)
     return rmdir(dir) == 0 ? rc : -1;
 }
 
+/* All of buf to fd (a short write continues, EINTR retried). 0 or -1 with errno. */
+static int write_all(int fd, const char *buf, size_t len)
+{
+    for (size_t off = 0; off < len;) {
+        ssize_t w = write(fd, buf + off, len - off);
+        if (w < 0) {
+            if (errno == EINTR)
+                continue;
+            return -1;
+        }
+        off += (size_t)w;
+    }
+    return 0;
+}
+
+/* fsync and close a file written with rc so far; the first error's errno is kept. */
+static int finish_file(int fd, int rc)
+{
+    int e = errno;
+    if (rc == 0 && fsync(fd) != 0)
+        rc = -1, e = errno;
+    if (close(fd) != 0 && rc == 0)
+        rc = -1, e = errno;
+    errno = e;
+    return rc;
+}
+
 /* Write text into the new file `to`, fsync'ed. Not file_write_atomic: the file is
  * written into the staged RUN_DIR.import, which nobody reads before its rename, and
  * the directory is fsync'ed once after it (a failure of that fsync is an error here;
@@ -153,25 +180,7 @@ static int write_new_file(const char *to, const char *text)
     int out = open(to, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (out < 0)
         return -1;
-    size_t len = strlen(text), off = 0;
-    int rc = 0;
-    while (off < len) {
-        ssize_t w = write(out, text + off, len - off);
-        if (w < 0) {
-            if (errno == EINTR)
-                continue;
-            rc = -1;
-            break;
-        }
-        off += (size_t)w;
-    }
-    if (rc == 0 && fsync(out) != 0)
-        rc = -1;
-    int e = errno;
-    if (close(out) != 0 && rc == 0)
-        rc = -1, e = errno;
-    errno = e;
-    return rc;
+    return finish_file(out, write_all(out, text, strlen(text)));
 }
 
 static int copy_file(const char *from, const char *to)
@@ -181,36 +190,22 @@ static int copy_file(const char *from, const char *to)
         return -1;
     int out = open(to, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (out < 0) {
+        int e = errno;
         close(in);
+        errno = e;
         return -1;
     }
     static char buf[1 << 16];
     ssize_t k;
     int rc = 0;
-    while ((k = read(in, buf, sizeof buf)) > 0) {
-        for (ssize_t off = 0; off < k;) {
-            ssize_t w = write(out, buf + off, (size_t)(k - off));
-            if (w < 0) {
-                if (errno == EINTR)
-                    continue;
-                rc = -1;
-                break;
-            }
-            off += w;
-        }
-        if (rc)
-            break;
-    }
-    if (k < 0)
-        rc = -1;
-    if (fsync(out) != 0)
+    while (rc == 0 && (k = read(in, buf, sizeof buf)) > 0)
+        rc = write_all(out, buf, (size_t)k);
+    if (rc == 0 && k < 0)
         rc = -1;
     int e = errno;
     close(in);
-    if (close(out) != 0)
-        rc = -1;
     errno = e;
-    return rc;
+    return finish_file(out, rc);
 }
 
 /* Copy the plain files of run directory `from` into the new directory `to` (no

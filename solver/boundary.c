@@ -71,9 +71,12 @@ static void ghost_row(struct sim *s, int g, double gx, double gy)
 {
     struct particles *pt = &s->pt;
     const struct params *par = &s->par;
-    const struct kernel *ker = &s->ker;
     const struct nlist *nl = &s->nl_ghost;
-    const double det_min = par->mls_min_det * s->mls_det_ref;
+    /* levels (sim.h): the pair's kernel; the ghost's own for the scaled offsets and
+     * the references */
+    const int ml = s->lv.n > 1, lg = ml ? s->lv.lev[g] : 0;
+    const struct kernel kg = ml ? kernel_make(level_h(s, g)) : s->ker, *ker = &kg;
+    const double det_min = par->mls_min_det * s->lv.mls_det_ref[lg];
     double *wout = s->mls_w, *bout = s->mls_b;
     int *jout = s->mls_j;
     const double xi = pt->ix[g], yi = pt->iy[g];
@@ -83,9 +86,10 @@ static void ghost_row(struct sim *s, int g, double gx, double gy)
     for (int e = nl->start[g]; e < nl->start[g + 1]; e++) {
         const int j = nl->j[e];
         const double dx = grid_dx(&s->grid, pt->x[j] - xi), dy = pt->y[j] - yi, r2 = dx * dx + dy * dy;
-        if (r2 >= ker->rc2)
+        const double hij = ml ? 0.5 * (kg.h + level_h(s, j)) : kg.h;
+        if (r2 >= (ml ? 4.0 * hij * hij : ker->rc2))
             continue;
-        const double w = kernel_w(ker, sqrt(r2)) * pt->vol[j];
+        const double w = (ml ? kernel_w_h(hij, sqrt(r2)) : kernel_w(ker, sqrt(r2))) * pt->vol[j];
         const double b1 = dx * ker->inv_h, b2 = dy * ker->inv_h;
         jout[out] = j;
         wout[out] = w;
@@ -112,7 +116,7 @@ static void ghost_row(struct sim *s, int g, double gx, double gy)
         } else {
             /* zeroth order; where the fluid covers less than a full support the
              * missing part counts as "no fluid" (p0, at rest) */
-            const double inv = 1.0 / fmax(m00, s->mls_sum_ref);
+            const double inv = 1.0 / fmax(m00, s->lv.mls_sum_ref[lg]);
             for (int e = nl->start[g]; e < out; e++)
                 wout[e] *= inv;
         }
@@ -142,6 +146,7 @@ void boundary_update(struct sim *s)
     double gx, gy;
     sim_gravity(s, &gx, &gy);
     mls_reserve(s, (size_t)s->nl_ghost.start[ng], ng);
+    sim_levels_h(s);
 #pragma omp parallel for schedule(dynamic, 64)
     for (int g = 0; g < ng; g++)
         ghost_row(s, g, gx, gy);
@@ -167,6 +172,7 @@ int boundary_update_moved(struct sim *s)
     sim_gravity(s, &gx, &gy);
     const unsigned char *flag = ms->flag;
     long rows = 0;
+    sim_levels_h(s);
     /* a row holds a moved particle if its candidates (within the list cut-off) do:
      * one may have moved into 2h of the interpolation point */
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : rows)

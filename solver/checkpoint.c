@@ -256,6 +256,8 @@ int checkpoint_write(const char *dir, const struct sim *s, const struct monitor 
     rc |= io_attr_int64(f, "monitor_next_k", sc.monitor_next_k);
     rc |= io_attr_string(f, "config", config);
     rc |= io_attr_string(f, "config_physics", physics);
+    if (s->par.refine) /* splitting creates particles: the next one's id (sim.c) */
+        rc |= io_attr_int64(f, "next_id", (long long)s->next_id);
     struct integrator_state ist;
     integrator_state((struct sim *)s, &ist);
     rc |= io_attr_int64(f, "state_checksum", (long long)state_checksum(&s->pt, &sc, &ist));
@@ -562,6 +564,10 @@ static int load_file(const char *path, struct sim *s, struct monitor *m, struct 
         *mismatch = 1;
         rc = -1;
     }
+    /* with a refinement zone the fluid grows by splitting: room for what was saved */
+    if (rc == 0 && s->par.refine && sc.n_ghost == s->pt.n_ghost && sc.n_fluid <= 50000000LL &&
+        sc.n_ghost + sc.n_fluid > s->pt.cap)
+        sim_reserve(s, (int)(sc.n_ghost + sc.n_fluid));
     if (rc == 0 && (sc.n_ghost != s->pt.n_ghost || sc.n_ghost + sc.n_fluid > s->pt.cap)) {
         snprintf(msg, n, "its particle counts (%lld fluid, %lld ghost) do not fit this scene (%d ghost)", sc.n_fluid,
                  sc.n_ghost, s->pt.n_ghost);
@@ -631,6 +637,9 @@ static int load_file(const char *path, struct sim *s, struct monitor *m, struct 
         s->step = sc.step;
         s->mass_out = sc.mass_out;
         s->n_out = sc.n_out;
+        long long next_id;
+        if (s->par.refine && io_get_attr_int64(f, "next_id", &next_id) == 0)
+            s->next_id = next_id;
         o->next_snap = (int)sc.next_snap;
         o->next_ckpt = sc.next_ckpt;
         m->next_k = sc.monitor_next_k;

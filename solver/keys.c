@@ -23,6 +23,12 @@ const struct key_spec config_keys[] = {
     {"resolution.dx", KEY_REAL, NULL, 0, 1, NULL, "m", POS, "particle spacing dx; a particle's mass is rho0 dx^2 (kg/m)"},
     {"resolution.h_over_dx", KEY_REAL, "2.0", 1.0, 3.0, NULL, "-", 0,
      "smoothing length over spacing h/dx (kernel support radius 2h)"},
+    {"resolution.refine_x0", KEY_REAL, NULL, U, U, NULL, "m", OPT,
+     "refinement zone, left edge: inside the box refine_x0..x1 x refine_y0..y1 particles have spacing dx/2, "
+     "mass rho0 dx^2/4 and smoothing length h/2 (sim.h, levels); the four keys together or none"},
+    {"resolution.refine_x1", KEY_REAL, NULL, U, U, NULL, "m", OPT, "refinement zone, right edge"},
+    {"resolution.refine_y0", KEY_REAL, NULL, U, U, NULL, "m", OPT, "refinement zone, bottom edge"},
+    {"resolution.refine_y1", KEY_REAL, NULL, U, U, NULL, "m", OPT, "refinement zone, top edge"},
 
     {"time", KEY_GROUP, "", U, U, NULL, "", 0, "simulated time"},
     {"time.end", KEY_REAL, NULL, 0, 1e4, NULL, "s", POS | RUNCTL, "end time of the run"},

@@ -96,13 +96,18 @@ void monitor_sample(struct monitor *m, const struct sim *s)
     /* serial sums in index order: the same bits whatever the thread count */
     for (int k = 0; k < p->n_sections; k++) {
         const struct section *sec = &p->sections[k];
-        double a = 0, b = 0;
+        double a = 0, b = 0, wsum = 0;
         long np = 0;
         for (int i = pt->n_ghost; i < pt->n; i++) {
             if (pt->x[i] < sec->x0 || pt->x[i] >= sec->x1)
                 continue;
             np++;
-            if (sec->kind == SECTION_DEPTH) {
+            if (sec->kind == SECTION_DEPTH && p->refine) { /* levels: volume-weighted means */
+                const double vol = pt->m[i] / pt->rho[i];
+                a += pt->y[i] * vol;
+                b += pt->u[i] * vol;
+                wsum += vol;
+            } else if (sec->kind == SECTION_DEPTH) {
                 a += pt->y[i];
                 b += pt->u[i];
             } else {
@@ -110,7 +115,10 @@ void monitor_sample(struct monitor *m, const struct sim *s)
                 b += 0.5 * pt->m[i] * (pt->u[i] * pt->u[i] + pt->v[i] * pt->v[i]);
             }
         }
-        if (sec->kind == SECTION_DEPTH) {
+        if (sec->kind == SECTION_DEPTH && p->refine) {
+            row[c++] = np ? 2.0 * a / wsum : 0.0;
+            row[c++] = np ? b / wsum : 0.0;
+        } else if (sec->kind == SECTION_DEPTH) {
             row[c++] = np ? 2.0 * a / (double)np : 0.0;
             row[c++] = np ? b / (double)np : 0.0;
         } else {

@@ -9,6 +9,8 @@
  *     h  = (2/Np) sum y_i        m     flow depth (twice the mean height; 0 if Np = 0)
  *     u  = (1/Np) sum u_x,i      m/s   mean downslope velocity
  *     n  = Np
+ *     with a refinement zone (resolution.refine_*; particles of two volumes) h and u
+ *     are the means weighted by V_i = m_i/rho_i: h = 2 sum y_i V_i / sum V_i
  *   for each section of kind "discharge" (section II), width w = x1 - x0:
  *     Q  = (1/w) sum u_x,i V_i   m^2/s unit-width discharge, V_i = m_i/rho_i
  *     Ek = 1/2 sum m_i |u_i|^2   J/m   kinetic energy in the section

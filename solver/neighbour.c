@@ -135,10 +135,19 @@ static int scan_bound(const struct grid *g, double qx, double qy)
  * within rc, in no order a branch predictor could learn, so every candidate is
  * written and only the count depends on the test (the slots past it are scratch). */
 static int scan(const struct grid *g, double qx, double qy, int self, const double *x, const double *y, int jmin,
-                double rc2, int *out)
+                double rc2, const struct nlist_cut *cut, double hq, int *out)
 {
     int cells[9], n = block_cells(g, qx, qy, cells), k = 0;
     for (int a = 0; a < n; a++) {
+        if (cut) { /* per pair: hq + h_j + extra */
+            for (int t = g->start[cells[a]]; t < g->start[cells[a] + 1]; t++) {
+                const int j = g->items[t];
+                const double dx = grid_dx(g, qx - x[j]), dy = qy - y[j], r = hq + cut->h[j] + cut->extra;
+                out[k] = j;
+                k += (dx * dx + dy * dy < r * r) & (j >= jmin) & (j != self);
+            }
+            continue;
+        }
         for (int t = g->start[cells[a]]; t < g->start[cells[a] + 1]; t++) {
             const int j = g->items[t];
             const double dx = grid_dx(g, qx - x[j]), dy = qy - y[j];
@@ -188,6 +197,13 @@ static void nlist_reserve(struct nlist *nl, size_t total)
 void nlist_build(struct nlist *nl, const struct grid *g, int nq, const double *qx, const double *qy,
                  int self_offset, const double *x, const double *y, int jmin, int jsplit, double rc)
 {
+    nlist_build_cut(nl, g, nq, qx, qy, self_offset, x, y, jmin, jsplit, rc, NULL);
+}
+
+void nlist_build_cut(struct nlist *nl, const struct grid *g, int nq, const double *qx, const double *qy,
+                     int self_offset, const double *x, const double *y, int jmin, int jsplit, double rc,
+                     const struct nlist_cut *cut)
+{
     double rc2 = rc * rc;
     nlist_reserve_rows(nl, nq);
     nl->start[0] = 0;
@@ -218,8 +234,8 @@ void nlist_build(struct nlist *nl, const struct grid *g, int nq, const double *q
                 nl->tj[t] = xrealloc(nl->tj[t], cap * sizeof(int));
                 nl->tcap[t] = cap;
             }
-            const int c = scan(g, qx[k], qy[k], self_offset >= 0 ? self_offset + k : -1, x, y, jmin, rc2,
-                               nl->tj[t] + used);
+            const int c = scan(g, qx[k], qy[k], self_offset >= 0 ? self_offset + k : -1, x, y, jmin, rc2, cut,
+                               cut ? cut->hq[k] : 0.0, nl->tj[t] + used);
             nl->start[k + 1] = c;
             used += (size_t)c;
         }

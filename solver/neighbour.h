@@ -76,6 +76,15 @@ static inline double grid_dx(const struct grid *g, double dx)
  */
 void nlist_build(struct nlist *nl, const struct grid *g, int nq, const double *qx, const double *qy,
                  int self_offset, const double *x, const double *y, int jmin, int jsplit, double rc);
+/* The same with a cut-off per pair, hq[k] + h[j] + extra (rc, the grid's, bounds it):
+ * the levels of sim.h, where a fine particle needs no neighbour a coarse one does. */
+struct nlist_cut {
+    const double *hq, *h;
+    double extra;
+};
+void nlist_build_cut(struct nlist *nl, const struct grid *g, int nq, const double *qx, const double *qy,
+                     int self_offset, const double *x, const double *y, int jmin, int jsplit, double rc,
+                     const struct nlist_cut *cut);
 void nlist_free(struct nlist *nl);
 
 /* Brute-force O(N^2) version of nlist_build, for tests. */

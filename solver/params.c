@@ -87,6 +87,39 @@ static int boxes_overlap(const struct box *a, const struct box *b)
     return a->x0 < b->x1 && b->x0 < a->x1 && a->y0 < b->y1 && b->y0 < a->y1;
 }
 
+/* The refinement zone: inside the domain, at least three coarse kernel supports wide
+ * and high (the edge band where h grades is one support, sim.h), and not wholly
+ * inside a solid. */
+static int check_refinement(const struct cfg *c, const struct params *p, struct cfg_error *err)
+{
+    if (!p->refine)
+        return 0;
+    const double tol = 1e-9;
+    const char *key[4] = {"resolution.refine_x0", "resolution.refine_x1", "resolution.refine_y0",
+                          "resolution.refine_y1"};
+    const double v[4] = {p->rz_x0, p->rz_x1, p->rz_y0, p->rz_y1};
+    const double lo[4] = {p->dom_x0, p->dom_x0, p->dom_y0, p->dom_y0}, hi[4] = {p->dom_x1, p->dom_x1, p->dom_y1,
+                                                                                  p->dom_y1};
+    for (int k = 0; k < 4; k++) {
+        if (v[k] < lo[k] - tol || v[k] > hi[k] + tol)
+            return cfg_fail(c, key[k], err, "%g lies outside the domain [%g, %g]", v[k], lo[k], hi[k]);
+    }
+    const double min_w = 3.0 * 2.0 * p->h;
+    if (!(p->rz_x1 - p->rz_x0 >= min_w - tol))
+        return cfg_fail(c, key[1], err, "the zone is %g m wide: at least three kernel supports (%g m) needed",
+                        p->rz_x1 - p->rz_x0, min_w);
+    if (!(p->rz_y1 - p->rz_y0 >= min_w - tol))
+        return cfg_fail(c, key[3], err, "the zone is %g m high: at least three kernel supports (%g m) needed",
+                        p->rz_y1 - p->rz_y0, min_w);
+    for (int i = 0; i < p->n_solids; i++) {
+        const struct box *b = &p->solids[i];
+        if (b->enabled && b->x0 <= p->rz_x0 + tol && b->x1 >= p->rz_x1 - tol && b->y0 <= p->rz_y0 + tol &&
+            b->y1 >= p->rz_y1 - tol)
+            return cfg_fail(c, key[0], err, "the zone lies inside the solid '%s': nothing to refine", b->name);
+    }
+    return 0;
+}
+
 static int check_geometry(const struct cfg *c, struct params *p, struct cfg_error *err)
 {
     char path[320];
@@ -179,7 +212,7 @@ static int check_geometry(const struct cfg *c, struct params *p, struct cfg_erro
     }
     if (p->upstream_x < INFINITY && (p->upstream_x < p->dom_x0 || p->upstream_x > p->dom_x1))
         return cfg_fail(c, "monitors.upstream_x", err, "%g lies outside the domain", p->upstream_x);
-    return 0;
+    return check_refinement(c, p, err);
 }
 
 int params_from_cfg(const struct cfg *c, struct params *p, struct cfg_error *err)
@@ -196,6 +229,20 @@ int params_from_cfg(const struct cfg *c, struct params *p, struct cfg_error *err
     GET_REAL("resolution.dx", p->dx);
     GET_REAL("resolution.h_over_dx", p->h_over_dx);
     p->h = p->h_over_dx * p->dx;
+    {
+        static const char *const rk[4] = {"resolution.refine_x0", "resolution.refine_x1", "resolution.refine_y0",
+                                          "resolution.refine_y1"};
+        double *rv[4] = {&p->rz_x0, &p->rz_x1, &p->rz_y0, &p->rz_y1};
+        int have = 0;
+        for (int k = 0; k < 4; k++)
+            have += cfg_real(c, rk[k], rv[k]) == 0;
+        if (have != 0 && have != 4)
+            for (int k = 0; k < 4; k++)
+                if (cfg_real(c, rk[k], rv[k]) != 0)
+                    return cfg_fail(c, "resolution", err, "missing key '%s': a refinement zone needs all four "
+                                    "of refine_x0, refine_x1, refine_y0, refine_y1", rk[k]);
+        p->refine = have == 4;
+    }
     GET_REAL("time.end", p->t_end);
     GET_REAL("gravity.g", p->g);
     GET_REAL("gravity.theta_deg", p->theta_deg);

@@ -71,6 +71,10 @@ struct params {
     double dx;        /* particle spacing, m */
     double h_over_dx; /* smoothing length over spacing */
     double h;         /* derived: smoothing length, m (kernel support 2h) */
+    /* the refinement zone (resolution.refine_*): inside it the particles have half the
+     * spacing, a quarter of the mass and half the smoothing length (sim.h, levels) */
+    int refine;                          /* 1: a zone is given */
+    double rz_x0, rz_x1, rz_y0, rz_y1;   /* m */
 
     /* time */
     double t_end; /* s */

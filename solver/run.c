@@ -184,6 +184,8 @@ static void write_timing(const char *dir, const struct sim *s, double wall)
                        (long long)s->n_visc_evals, (long long)s->n_list_builds, omp_get_max_threads(), s->t, wall,
                        (long long)s->n_wall_clamps, (long long)s->n_pair_fills, (long long)s->n_pair_rows,
                        (long long)s->n_ghost_partial, (long long)s->n_ghost_rows);
+    if (s->par.refine && len > 0 && len < (int)sizeof buf) /* since this invocation started */
+        len += snprintf(buf + len, sizeof buf - (size_t)len, "splits %lld\n", (long long)s->n_split);
     for (int i = 0; i < TIMER_COUNT && len > 0 && len < (int)sizeof buf; i++)
         len += snprintf(buf + len, sizeof buf - (size_t)len, "time_%s %.6f\n", names[i], s->timer[i]);
     if (len <= 0 || len >= (int)sizeof buf || file_write_atomic(path, buf, (size_t)len) != 0)

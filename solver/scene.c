@@ -19,6 +19,27 @@ static void lattice_range(double lo, double hi, double dx, long *i0, long *i1)
     *i1 = (long)ceil(hi / dx - 0.5 - 1e-9) - 1;
 }
 
+/* The particles of coarse lattice point (x, y): itself, or inside the refinement zone
+ * the four fine points of its cell, (x +- dx/4, y +- dx/4) (sim.h, levels). Writes
+ * them to px, py and their spacing to *dxl; returns how many. */
+static int cell_points(const struct params *p, double x, double y, double px[4], double py[4], double *dxl)
+{
+    if (!sim_in_zone(p, x, y)) {
+        px[0] = x;
+        py[0] = y;
+        *dxl = p->dx;
+        return 1;
+    }
+    const double d = 0.25 * p->dx;
+    static const double ox[4] = {-1, 1, -1, 1}, oy[4] = {-1, -1, 1, 1};
+    for (int c = 0; c < 4; c++) {
+        px[c] = x + ox[c] * d;
+        py[c] = y + oy[c] * d;
+    }
+    *dxl = 0.5 * p->dx;
+    return 4;
+}
+
 static int in_box(const struct box *b, double x, double y)
 {
     return x > b->x0 && x < b->x1 && y > b->y0 && y < b->y1;
@@ -125,7 +146,7 @@ int scene_inside_solid(const struct sim *s, double x, double y, double depth)
 }
 
 struct ghost_tmp {
-    double x, y, ix, iy;
+    double x, y, ix, iy, dxl; /* dxl: its spacing (dx, or dx/2 in the refinement zone) */
     int cell, free_slip;
 };
 
@@ -150,8 +171,15 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
         long i0, i1, j0, j1;
         lattice_range(p->fluid[b].x0, p->fluid[b].x1, dx, &i0, &i1);
         lattice_range(p->fluid[b].y0, p->fluid[b].y1, dx, &j0, &j1);
-        if (i1 >= i0 && j1 >= j0)
-            nf += (i1 - i0 + 1) * (j1 - j0 + 1);
+        if (i1 >= i0 && j1 >= j0) {
+            if (!p->refine) {
+                nf += (i1 - i0 + 1) * (j1 - j0 + 1);
+                continue;
+            }
+            for (long j = j0; j <= j1; j++)
+                for (long i = i0; i <= i1; i++)
+                    nf += sim_in_zone(p, (i + 0.5) * dx, (j + 0.5) * dx) ? 4 : 1;
+        }
     }
     if (nf == 0) {
         snprintf(msg, msgn, "the fluid blocks hold no particle at dx = %g m", dx);
@@ -181,7 +209,10 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
         lattice_range(by0, by1, dx, &j0, &j1);
         for (long j = j0; j <= j1; j++)
             for (long i = i0; i <= i1; i++) {
-                double x = (i + 0.5) * dx, y = (j + 0.5) * dx;
+              double cpx[4], cpy[4], dxl;
+              const int npt = cell_points(p, (i + 0.5) * dx, (j + 0.5) * dx, cpx, cpy, &dxl);
+              for (int c = 0; c < npt; c++) {
+                double x = cpx[c], y = cpy[c];
                 int inside = 0;
                 for (int a = 0; a < p->n_solids && !inside; a++)
                     inside = p->solids[a].enabled && in_box(&p->solids[a], x, y);
@@ -214,7 +245,9 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
                 gt[ng].iy = 2.0 * py - y;
                 gt[ng].cell = grid_cell(&s->grid, x, y);
                 gt[ng].free_slip = free_slip;
+                gt[ng].dxl = dxl;
                 ng++;
+              }
             }
     }
     if (ng)
@@ -229,8 +262,8 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
         snprintf(msg, msgn, "out of memory building ghosts");
         return -1;
     }
-    const double m = p->rho0 * dx * dx;
     for (long g = 0; g < ng; g++) {
+        const double m = p->rho0 * gt[g].dxl * gt[g].dxl;
         pt->x[g] = gt[g].x;
         pt->y[g] = gt[g].y;
         pt->ix[g] = gt[g].ix;
@@ -243,7 +276,7 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
         pt->rho[g] = p->rho0;
         pt->p[g] = p->p0;
         pt->m[g] = m;
-        pt->vol[g] = dx * dx;
+        pt->vol[g] = gt[g].dxl * gt[g].dxl;
         pt->id[g] = nf + g;
         s->ghost_free_slip[g] = (unsigned char)gt[g].free_slip;
     }
@@ -257,7 +290,10 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
         lattice_range(fb->y0, fb->y1, dx, &j0, &j1);
         for (long j = j0; j <= j1; j++)
             for (long i = i0; i <= i1; i++) {
-                double x = (i + 0.5) * dx, y = (j + 0.5) * dx;
+              double cpx[4], cpy[4], dxl;
+              const int npt = cell_points(p, (i + 0.5) * dx, (j + 0.5) * dx, cpx, cpy, &dxl);
+              for (int c = 0; c < npt; c++) {
+                double x = cpx[c], y = cpy[c];
                 /* hydrostatic for the compressible fluid: dP/dy = -rho(P) |g_y| with
                  * rho = rho0 + (P - p0)/cs^2 gives rho = rho0 exp(|g_y| (y1 - y)/cs^2) */
                 double rho = fb->hydrostatic ? p->rho0 * exp(fabs(p->gy) * (fb->y1 - y) / (p->cs * p->cs)) : p->rho0;
@@ -267,10 +303,11 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
                 pt->v[k] = fb->v0;
                 pt->rho[k] = rho;
                 pt->p[k] = eos_pressure(p, rho);
-                pt->m[k] = rho * dx * dx; /* volume dx^2: the lattice is in discrete equilibrium */
-                pt->vol[k] = dx * dx;
+                pt->m[k] = rho * dxl * dxl; /* volume dx^2: the lattice is in discrete equilibrium */
+                pt->vol[k] = dxl * dxl;
                 pt->id[k] = k - ng;
                 k++;
+              }
             }
     }
     pt->n = (int)(ng + nf);

@@ -43,6 +43,20 @@ static void sim_setup_common(struct sim *s, const struct params *par)
     s->mls_det_ref = boundary_mls_det_ref(&s->ker, par->dx);
     s->mls_sum_ref = boundary_kernel_sum_ref(&s->ker, par->dx);
     s->w_dx = kernel_w(&s->ker, par->dx);
+    struct levels *lv = &s->lv;
+    lv->n = par->refine ? 2 : 1;
+    lv->band = 2.0 * par->h; /* one coarse kernel support */
+    const double tol = 1e-9;
+    lv->edge[0] = par->rz_x0 <= par->dom_x0 + tol ? -INFINITY : par->rz_x0;
+    lv->edge[1] = par->rz_x1 >= par->dom_x1 - tol ? INFINITY : par->rz_x1;
+    lv->edge[2] = par->rz_y0 <= par->dom_y0 + tol ? -INFINITY : par->rz_y0;
+    lv->edge[3] = par->rz_y1 >= par->dom_y1 - tol ? INFINITY : par->rz_y1;
+    const struct kernel kf = kernel_make(0.5 * par->h);
+    lv->mls_det_ref[0] = s->mls_det_ref;
+    lv->mls_sum_ref[0] = s->mls_sum_ref;
+    lv->mls_det_ref[1] = boundary_mls_det_ref(&kf, 0.5 * par->dx);
+    lv->mls_sum_ref[1] = boundary_kernel_sum_ref(&kf, 0.5 * par->dx);
+    lv->m_split = 0.5 * par->rho0 * par->dx * par->dx;
     s->rho_min = par->rho0 * (1.0 - par->rho_band);
     s->rho_max = par->rho0 * (1.0 + par->rho_band);
 }
@@ -92,6 +106,8 @@ void sim_free(struct sim *s)
     free(s->mls_b);
     free(s->mls_end);
     free(s->ghost_free_slip);
+    free(s->lv.lev);
+    free(s->lv.h);
     free(s->vm.start);
     free(s->vm.mid);
     free(s->vm.end);
@@ -108,6 +124,117 @@ void sim_free(struct sim *s)
     for (int c = 0; c < 6; c++)
         free(*f[c]);
     memset(s, 0, sizeof *s);
+}
+
+/* Every particle's level from its mass (struct levels). */
+static void sim_levels_update(struct sim *s)
+{
+    struct levels *lv = &s->lv;
+    const struct particles *pt = &s->pt;
+    if (lv->n == 1)
+        return;
+    if (pt->cap > lv->cap) {
+        lv->cap = pt->cap;
+        lv->lev = xrealloc(lv->lev, (size_t)lv->cap);
+        lv->h = xrealloc(lv->h, (size_t)lv->cap * sizeof(double));
+    }
+    for (int i = 0; i < pt->n; i++)
+        lv->lev[i] = pt->m[i] < lv->m_split;
+    sim_levels_h(s);
+}
+
+void sim_levels_h(struct sim *s)
+{
+    if (s->lv.n == 1)
+        return;
+    const int n = s->pt.n;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; i++)
+        s->lv.h[i] = level_h_at(s, i);
+}
+
+static void grow(double **a, size_t n)
+{
+    *a = xrealloc(*a, n * sizeof(double));
+}
+
+void sim_reserve(struct sim *s, int cap)
+{
+    struct particles *pt = &s->pt;
+    if (cap <= pt->cap)
+        return;
+    cap += cap / 4;
+    struct particles np;
+    particles_alloc(&np, pt->n_ghost, cap);
+#define COPY(f) memcpy(np.f, pt->f, (size_t)pt->n * sizeof(double));
+    COPY(x) COPY(y) COPY(u) COPY(v) COPY(rho) COPY(m) COPY(p) COPY(vol) COPY(eta) COPY(gdot) COPY(grx) COPY(gry)
+    COPY(sux) COPY(suy) COPY(lambda) COPY(fu) COPY(fv) COPY(frho)
+#undef COPY
+    memcpy(np.id, pt->id, (size_t)pt->n * sizeof(int64_t));
+    const size_t ng = (size_t)pt->n_ghost * sizeof(double);
+    memcpy(np.ix, pt->ix, ng);
+    memcpy(np.iy, pt->iy, ng);
+    memcpy(np.nx, pt->nx, ng);
+    memcpy(np.ny, pt->ny, ng);
+    memcpy(np.dist, pt->dist, ng);
+    memcpy(np.uw, pt->uw, ng);
+    memcpy(np.vw, pt->vw, ng);
+    np.n = pt->n;
+    np.n_fluid = pt->n_fluid;
+    particles_free(pt);
+    *pt = np;
+    grow(&s->xb, (size_t)cap);
+    grow(&s->yb, (size_t)cap);
+    grow(&s->gersh, (size_t)cap);
+    grow(&s->lmat, 3 * (size_t)cap);
+    rates_reserve(&s->k, cap);
+    sim_levels_update(s);
+}
+
+/* Split every coarse fluid particle inside the refinement zone into four on the fine
+ * lattice around it (struct levels): in index order, so the same bits on any number of
+ * threads. A child that lands inside a solid is put back by the wall clamp after it. */
+static void split_entering(struct sim *s)
+{
+    struct particles *pt = &s->pt;
+    const struct params *par = &s->par;
+    if (!par->refine)
+        return;
+    const double m_split = s->lv.m_split;
+    int count = 0;
+    for (int i = pt->n_ghost; i < pt->n; i++)
+        count += pt->m[i] >= m_split && sim_in_zone(par, pt->x[i], pt->y[i]);
+    if (!count)
+        return;
+    sim_reserve(s, pt->n + 3 * count);
+    const double d = 0.25 * par->dx;
+    static const double ox[4] = {-1, 1, -1, 1}, oy[4] = {-1, -1, 1, 1};
+    const int n0 = pt->n;
+    int k = n0;
+    for (int i = pt->n_ghost; i < n0; i++) {
+        if (!(pt->m[i] >= m_split && sim_in_zone(par, pt->x[i], pt->y[i])))
+            continue;
+        const double x = pt->x[i], y = pt->y[i];
+        pt->m[i] *= 0.25;
+        pt->vol[i] = pt->m[i] / pt->rho[i];
+        for (int c = 1; c < 4; c++, k++) {
+#define CHILD(f) pt->f[k] = pt->f[i];
+            CHILD(u) CHILD(v) CHILD(rho) CHILD(m) CHILD(p) CHILD(vol) CHILD(eta) CHILD(gdot) CHILD(grx) CHILD(gry)
+            CHILD(sux) CHILD(suy) CHILD(lambda) CHILD(fu) CHILD(fv) CHILD(frho)
+#undef CHILD
+            pt->x[k] = x + ox[c] * d;
+            pt->y[k] = y + oy[c] * d;
+            pt->id[k] = s->next_id++;
+        }
+        pt->x[i] = x + ox[0] * d;
+        pt->y[i] = y + oy[0] * d;
+    }
+    pt->n = k;
+    pt->n_fluid = k - pt->n_ghost;
+    s->n_split += count;
+    s->lists_valid = 0;
+    s->state_version++;
+    s->moved.from = -1;
 }
 
 void sim_update_lists(struct sim *s, double margin)
@@ -127,9 +254,20 @@ void sim_update_lists(struct sim *s, double margin)
         if (d2max < half_skin * half_skin)
             return;
     }
+    sim_levels_update(s);
     grid_bin(&s->grid, pt->x, pt->y, pt->n);
-    nlist_build(&s->nl_fluid, &s->grid, nf, pt->x + g, pt->y + g, g, pt->x, pt->y, 0, g, s->rc);
-    nlist_build(&s->nl_ghost, &s->grid, g, pt->ix, pt->iy, -1, pt->x, pt->y, g, g, s->rc);
+    if (s->lv.n > 1) {
+        /* levels: a pair's cut-off 2 h_ij + the skin, and a quarter skin more for the
+         * growth of h_ij while its particles move by up to half the skin each (h grows by
+         * at most h/2 over the band of 2h: sim.h) */
+        const double skin = s->rc - 2.0 * s->par.h;
+        const struct nlist_cut cf = {s->lv.h + g, s->lv.h, 1.25 * skin}, cg = {s->lv.h, s->lv.h, 1.25 * skin};
+        nlist_build_cut(&s->nl_fluid, &s->grid, nf, pt->x + g, pt->y + g, g, pt->x, pt->y, 0, g, s->rc, &cf);
+        nlist_build_cut(&s->nl_ghost, &s->grid, g, pt->ix, pt->iy, -1, pt->x, pt->y, g, g, s->rc, &cg);
+    } else {
+        nlist_build(&s->nl_fluid, &s->grid, nf, pt->x + g, pt->y + g, g, pt->x, pt->y, 0, g, s->rc);
+        nlist_build(&s->nl_ghost, &s->grid, g, pt->ix, pt->iy, -1, pt->x, pt->y, g, g, s->rc);
+    }
     memcpy(s->xb, pt->x + g, (size_t)nf * sizeof(double));
     memcpy(s->yb, pt->y + g, (size_t)nf * sizeof(double));
     s->lists_valid = 1;
@@ -356,6 +494,7 @@ enum sim_status sim_step(struct sim *s, double t_stop)
     integrator_step(s, t_stop);
     double t0 = wall_time();
     wrap_periodic(s);
+    split_entering(s);
     if (s->par.wall_clamp)
         wall_clamp(s);
     remove_outflow(s);

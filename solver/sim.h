@@ -94,9 +94,39 @@ enum sim_status {
     SIM_BLOWUP_DT,
 };
 
+/*
+ * Resolution levels (resolution.refine_*; Vacondio et al. 2013, Comput. Methods Appl.
+ * Mech. Engrg. 256, 132, for the splitting; the symmetric mean smoothing length as in
+ * their variable-resolution scheme). Level 0 has the scene's spacing dx, smoothing
+ * length h and mass rho dx^2; level 1, the particles inside the refinement zone, dx/2,
+ * h/2 and a quarter of the mass. Pair (i, j) uses the kernel of the mean smoothing
+ * length h_ij = (h_i + h_j)/2, kers[lev_i + lev_j] (h, 3h/4, h/2), so grad_i W_ij =
+ * -grad_j W_ji and the pair forces stay antisymmetric: momentum is conserved as on
+ * one level. A particle's level is derived from its mass (below half the level-0 mass
+ * rho0 dx^2: level 1), so checkpoints carry it without a field of their own. A coarse
+ * fluid particle found inside the zone after a step is split into four children on
+ * the fine lattice around it (at +-dx/4), each with a quarter of its mass and its
+ * velocity and density: mass and momentum are exactly those of the parent. Fine
+ * particles that leave the zone stay fine (no merging). One time step for all: the
+ * fine level's.
+ */
+struct levels {
+    int n;                  /* 1: uniform (all level 0); 2: a refinement zone */
+    double band;            /* width of the zone's edge band over which h grades, m */
+    double edge[4];         /* the zone's x0, x1, y0, y1; -+inf where it lies on the domain's
+                             * boundary (nothing coarse beyond it) */
+    double mls_det_ref[2], mls_sum_ref[2]; /* boundary.c's references, by the ghost's level */
+    double m_split;         /* a particle lighter than this is level 1: rho0 dx^2 / 2, kg/m */
+    unsigned char *lev;     /* per particle: its level (sim_levels_update) */
+    double *h;              /* per particle: its smoothing length at the current positions
+                             * (sim_levels_h, called by every pair loop that reads it) */
+    int cap;
+};
+
 struct sim {
     struct params par;
     struct kernel ker;
+    struct levels lv;
     struct rheology rheo;
 
     /* state (checkpointed) */
@@ -152,6 +182,7 @@ struct sim {
     int64_t n_pair_rows;   /* pair-cache rows recomputed after a wall clamp */
     int64_t n_ghost_rows;  /* ghost MLS rows recomputed after a wall clamp */
     int64_t n_ghost_partial; /* ghost updates done as such partial updates */
+    int64_t n_split;       /* coarse fluid particles split on entering the refinement zone */
     double timer[TIMER_COUNT];
     double dt;             /* last time step, s */
     int dt_limit;          /* which limit set it (timestep.h) */
@@ -196,6 +227,44 @@ static inline void sim_gravity(const struct sim *s, double *gx, double *gy)
 
 /* Make sure the neighbour lists are valid for positions within `margin` of the current ones. */
 void sim_update_lists(struct sim *s, double margin);
+
+/* Room for cap particles in the particle arrays and the per-particle work arrays. */
+void sim_reserve(struct sim *s, int cap);
+
+/* Inside the refinement zone (strictly). */
+static inline int sim_in_zone(const struct params *p, double x, double y)
+{
+    return p->refine && x > p->rz_x0 && x < p->rz_x1 && y > p->rz_y0 && y < p->rz_y1;
+}
+
+/* Particle i's smoothing length with levels (struct levels): h on level 0; on level 1
+ * h/2 deeper than lv.band inside the zone, growing linearly to h at its edge. Why the
+ * grading: at a jump of h the pair sums of a uniform field are not uniform (the mean
+ * kernel changes from one neighbour to the next). */
+static inline double level_h_at(const struct sim *s, int i)
+{
+    const double h = s->ker.h;
+    if (!s->lv.lev[i])
+        return h;
+    const struct levels *lv = &s->lv;
+    const double x = s->pt.x[i], y = s->pt.y[i];
+    /* the distance to the nearest edge that has coarse particles beyond it */
+    double d = fmin(fmin(x - lv->edge[0], lv->edge[1] - x), fmin(y - lv->edge[2], lv->edge[3] - y));
+    d = d <= 0.0 ? 0.0 : d >= lv->band ? 1.0 : d / lv->band;
+    return h * (1.0 - 0.5 * d);
+}
+
+/* lv.h of every particle from the current positions (a no-op on a uniform run). */
+void sim_levels_h(struct sim *s);
+
+/* Particle i's smoothing length as lv.h holds it. */
+static inline double level_h(const struct sim *s, int i) { return s->lv.h[i]; }
+
+/* Particle i's spacing with levels: dx, or dx/2 on level 1. */
+static inline double level_dx(const struct sim *s, int i) { return s->lv.lev[i] ? 0.5 * s->par.dx : s->par.dx; }
+
+/* The smallest smoothing length of the run, m (the time step's). */
+static inline double sim_h_min(const struct sim *s) { return s->lv.n > 1 ? 0.5 * s->ker.h : s->ker.h; }
 
 double wall_time(void);
 

@@ -99,12 +99,24 @@ static void pairs_reserve(struct sim *s)
  * and only the slot counter depends on the test. The slots written past the last
  * kept entry are below the row's list end, so they belong to this row. */
 static inline int pairs_compact(const struct sim *s, const double xi, const double yi, const int e0, const int e1,
-                                int out)
+                                int out, const int li)
 {
     const struct particles *pt = &s->pt;
     const int *restrict lj = s->nl_fluid.j;
     int *restrict cj = s->pc.j;
     double *restrict cf = s->pc.f;
+    if (li >= 0) { /* levels (sim.h): the support of the pair's mean smoothing length */
+        const double hi = level_h(s, li);
+        for (int e = e0; e < e1; e++) {
+            const int j = lj[e];
+            const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
+            const double r2 = dx * dx + dy * dy, hij = 0.5 * (hi + level_h(s, j));
+            cj[out] = j;
+            cf[out] = r2;
+            out += r2 < 4.0 * hij * hij;
+        }
+        return out;
+    }
     const double rc2 = s->ker.rc2;
     for (int e = e0; e < e1; e++) {
         const int j = lj[e];
@@ -117,24 +129,36 @@ static inline int pairs_compact(const struct sim *s, const double xi, const doub
     return out;
 }
 
+/* With levels (sim.h) particle i's index, whose smoothing length the pair loops read;
+ * -1 on a uniform run (the loops' constant-kernel paths). */
+static inline int level_of(const struct sim *s, int i) { return s->lv.n > 1 ? i : -1; }
+
 /* The pairs of fluid row `row` (particle at xi, yi) inside the support, ghosts then
  * fluid, into the cache's slots of that row, with r^2 in pc.f (pairs_compact). */
 static inline void pairs_select_row(struct sim *s, const int row, const double xi, const double yi)
 {
     const struct nlist *nl = &s->nl_fluid;
     struct pair_cache *pc = &s->pc;
-    pc->mid[row] = pairs_compact(s, xi, yi, nl->start[row], nl->mid[row], nl->start[row]);
-    pc->end[row] = pairs_compact(s, xi, yi, nl->mid[row], nl->start[row + 1], pc->mid[row]);
+    const int li = level_of(s, s->pt.n_ghost + row);
+    pc->mid[row] = pairs_compact(s, xi, yi, nl->start[row], nl->mid[row], nl->start[row], li);
+    pc->end[row] = pairs_compact(s, xi, yi, nl->mid[row], nl->start[row + 1], pc->mid[row], li);
 }
 
 /* The cache's slots [e0, e1), which hold r^2 (pairs_compact), to F(r). A loop with
  * no gathers: the square roots and the kernel run four pairs to an AVX2 instruction
  * (-fno-math-errno lets sqrt be the instruction alone), the same operations on the
  * same operands as pair by pair, so the same bits. */
-static inline void pairs_kernel(const struct sim *s, const int e0, const int e1)
+static inline void pairs_kernel(const struct sim *s, const int e0, const int e1, const int li)
 {
     double *restrict cf = s->pc.f;
     const struct kernel *ker = &s->ker;
+    if (li >= 0) {
+        const int *restrict cj = s->pc.j;
+        const double hi = level_h(s, li);
+        for (int e = e0; e < e1; e++)
+            cf[e] = kernel_f_h(0.5 * (hi + level_h(s, cj[e])), sqrt(cf[e]));
+        return;
+    }
 #pragma omp simd
     for (int e = e0; e < e1; e++)
         cf[e] = kernel_f(ker, sqrt(cf[e]));
@@ -147,7 +171,7 @@ static void pairs_fill_row(struct sim *s, int row)
     const struct particles *pt = &s->pt;
     const int i = pt->n_ghost + row;
     pairs_select_row(s, row, pt->x[i], pt->y[i]);
-    pairs_kernel(s, s->nl_fluid.start[row], s->pc.end[row]);
+    pairs_kernel(s, s->nl_fluid.start[row], s->pc.end[row], level_of(s, i));
 }
 
 /* Make the cache hold the pairs of the current positions (lists must be valid). */
@@ -158,6 +182,7 @@ static void pairs_ensure(struct sim *s)
     if (pc->version == s->state_version)
         return;
     if (pc->version == ms->from && s->state_version == ms->to) {
+        sim_levels_h(s);
         /* only the clamp moved particles: the rows holding one are its own and its
          * fluid neighbours' (the lists are symmetric) */
         const struct nlist *nl = &s->nl_fluid;
@@ -171,6 +196,7 @@ static void pairs_ensure(struct sim *s)
         }
     } else {
         pairs_reserve(s);
+        sim_levels_h(s);
 #pragma omp parallel for schedule(dynamic, 64)
         for (int row = 0; row < s->pt.n_fluid; row++)
             pairs_fill_row(s, row);
@@ -189,10 +215,26 @@ struct grad_acc {
  * the shifting's factor 1 + R (W(r)/W(dx))^n into shf[e - e0]; vector loops as
  * pairs_kernel's. */
 PAIR_INLINE void grad_kernel(const struct sim *s, const int e0, const int e1, double *restrict shf,
-                             const int do_shift, const double inv_wdx, const double R, const double nexp)
+                             const int do_shift, const double inv_wdx, const double R, const double nexp,
+                             const int li)
 {
     double *restrict cf = s->pc.f;
     const struct kernel *ker = &s->ker;
+    if (li >= 0) { /* levels (sim.h): the pair's kernel, and for the shifting its W at the
+                    * pair's mean spacing */
+        const int *restrict cj = s->pc.j;
+        const double hi = level_h(s, li), di = level_dx(s, li);
+        for (int e = e0; e < e1; e++) {
+            const int j = cj[e];
+            const double hij = 0.5 * (hi + level_h(s, j)), r = sqrt(cf[e]);
+            if (do_shift) {
+                const double wr = kernel_w_h(hij, r) / kernel_w_h(hij, 0.5 * (di + level_dx(s, j)));
+                shf[e - e0] = 1.0 + R * (nexp == 4.0 ? (wr * wr) * (wr * wr) : pow(wr, nexp));
+            }
+            cf[e] = kernel_f_h(hij, r);
+        }
+        return;
+    }
     if (do_shift && nexp == 4.0) {
 #pragma omp simd
         for (int e = e0; e < e1; e++) {
@@ -208,7 +250,7 @@ PAIR_INLINE void grad_kernel(const struct sim *s, const int e0, const int e1, do
             cf[e] = kernel_f(ker, r);
         }
     } else {
-        pairs_kernel(s, e0, e1);
+        pairs_kernel(s, e0, e1, -1);
     }
 }
 
@@ -249,13 +291,13 @@ PAIR_INLINE void grad_pair(const struct sim *s, struct grad_acc *a, const int e,
 PAIR_INLINE void grad_row(const struct sim *s, struct grad_acc *a, const int e0, const int mid, const int e1,
                           const int strain, const double xi, const double yi, const double ui, const double vi,
                           const double rhoi, const int do_shift, const double inv_wdx, const double R,
-                          const double nexp)
+                          const double nexp, const int li)
 {
     enum { CHUNK = 64 };
     double shf[CHUNK];
     for (int c0 = e0; c0 < e1; c0 += CHUNK) {
         const int c1 = c0 + CHUNK < e1 ? c0 + CHUNK : e1, cm = mid < c0 ? c0 : mid < c1 ? mid : c1;
-        grad_kernel(s, c0, c1, shf, do_shift, inv_wdx, R, nexp);
+        grad_kernel(s, c0, c1, shf, do_shift, inv_wdx, R, nexp, li);
         for (int e = c0; e < cm; e++)
             grad_pair(s, a, e, 1, strain, xi, yi, ui, vi, rhoi, do_shift, do_shift ? shf[e - c0] : 0.0);
         for (int e = cm; e < c1; e++)
@@ -275,6 +317,7 @@ void sph_gradients(struct sim *s, double u_max, int strain)
     const int do_shift = par->shifting && u_max > 0.0;
     struct pair_cache *pc = &s->pc;
     pairs_reserve(s);
+    sim_levels_h(s);
 
 #pragma omp parallel for schedule(dynamic, 64)
     for (int i = g0; i < pt->n; i++) {
@@ -284,11 +327,13 @@ void sph_gradients(struct sim *s, double u_max, int strain)
         /* the pairs inside the support first, then their sums: the sums' loop has no
          * data-dependent branch (pairs_compact) */
         pairs_select_row(s, row, xi, yi);
-        const int mid = pc->mid[row], end = pc->end[row];
-        if (strain)
-            grad_row(s, &a, nl->start[row], mid, end, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+        const int mid = pc->mid[row], end = pc->end[row], li = level_of(s, i);
+        if (li >= 0)
+            grad_row(s, &a, nl->start[row], mid, end, strain, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, li);
+        else if (strain)
+            grad_row(s, &a, nl->start[row], mid, end, 1, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, -1);
         else
-            grad_row(s, &a, nl->start[row], mid, end, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp);
+            grad_row(s, &a, nl->start[row], mid, end, 0, xi, yi, ui, vi, rhoi, do_shift, inv_wdx, R, nexp, -1);
         const double lam = eig_min(a.b00, a.b01, a.b11);
         double l00 = 1, l01 = 0, l11 = 1;
         const double det = a.b00 * a.b11 - a.b01 * a.b01;
@@ -311,8 +356,9 @@ void sph_gradients(struct sim *s, double u_max, int strain)
 
         double sx = 0, sy = 0;
         if (do_shift) {
-            sx = shift_scale * a.shx;
-            sy = shift_scale * a.shy;
+            const double scale = li >= 0 ? shift_scale * (level_h(s, i) / ker->h) : shift_scale; /* 2 h_i U */
+            sx = scale * a.shx;
+            sy = scale * a.shy;
             double mag = sqrt(sx * sx + sy * sy);
             if (mag > shift_cap) {
                 sx *= shift_cap / mag;
@@ -362,7 +408,7 @@ struct rate_i {
 
 /* Pass 2, pair (i, j); `ghost` is a constant in each caller's loop. */
 PAIR_INLINE void rate_pair(const struct sim *s, struct rate_acc *a, const struct rate_i *p, const int j,
-                           const double F, const int ghost, const int viscous, const int monaghan)
+                           const double F, const int ghost, const int viscous, const int monaghan, const int li)
 {
     const struct particles *pt = &s->pt;
     const double dx = grid_dx(&s->grid, p->xi - pt->x[j]), dy = p->yi - pt->y[j];
@@ -386,7 +432,11 @@ PAIR_INLINE void rate_pair(const struct sim *s, struct rate_acc *a, const struct
     }
     /* delta-SPH diffusion: psi_ij . grad W V with (r_j - r_i) . grad W V / r^2 = -F V */
     const double grxj = ghost ? p->grxi : pt->grx[j], gryj = ghost ? p->gryi : pt->gry[j];
-    a->dsum -= (2.0 * (rhoj - p->rhoi) + (p->grxi + grxj) * dx + (p->gryi + gryj) * dy) * FV;
+    const double psi = (2.0 * (rhoj - p->rhoi) + (p->grxi + grxj) * dx + (p->gryi + gryj) * dy) * FV;
+    if (li >= 0) /* levels: the pair's delta h_ij cs (sim.h) */
+        a->dsum -= psi * (0.5 * (level_h(s, li) + level_h(s, j)) / s->ker.h);
+    else
+        a->dsum -= psi;
     /* viscous Laplacian, harmonic mean of the viscosities */
     if (viscous) {
         const double ebar = harmonic_mean(p->etai, ghost ? p->etai : pt->eta[j]);
@@ -417,16 +467,22 @@ void sph_rates(struct sim *s, int viscous)
                                  pt->sux[i], pt->suy[i], pt->grx[i], pt->gry[i], pt->eta[i]};
         struct rate_acc a = {0};
         const int row = i - g0;
-        if (viscous) {
+        const int li = level_of(s, i);
+        if (li >= 0) {
             for (int e = nl->start[row]; e < pc->mid[row]; e++)
-                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 1, 1, monaghan);
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 1, viscous, monaghan, li);
             for (int e = pc->mid[row]; e < pc->end[row]; e++)
-                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, 1, monaghan);
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, viscous, monaghan, li);
+        } else if (viscous) {
+            for (int e = nl->start[row]; e < pc->mid[row]; e++)
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 1, 1, monaghan, -1);
+            for (int e = pc->mid[row]; e < pc->end[row]; e++)
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, 1, monaghan, -1);
         } else {
             for (int e = nl->start[row]; e < pc->mid[row]; e++)
-                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 1, 0, 0);
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 1, 0, 0, -1);
             for (int e = pc->mid[row]; e < pc->end[row]; e++)
-                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, 0, 0);
+                rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, 0, 0, -1);
         }
         const double inv_rho = 1.0 / p.rhoi;
         /* ALE terms: sum [u_j d_j + u_i d_i] - u_i sum (d_j - d_i) = sum u_j d_j + u_i (2 di - dj) */
@@ -514,21 +570,24 @@ void sph_viscous_apply(struct sim *s, double *dudt, double *dvdt)
     const struct nlist *nl = &s->nl_fluid;
     const int g0 = pt->n_ghost;
     const int monaghan = s->par.viscous_form == VISCOUS_MONAGHAN;
+    sim_levels_h(s);
 #pragma omp parallel for schedule(static)
     for (int i = g0; i < pt->n; i++) {
         const double xi = pt->x[i], yi = pt->y[i], ui = pt->u[i], vi = pt->v[i], etai = pt->eta[i];
         double vx = 0, vy = 0, gxs = 0, gys = 0;
-        const int row = i - g0;
+        const int row = i - g0, li = level_of(s, i);
         for (int e = nl->start[row]; e < nl->start[row + 1]; e++) {
             const int j = nl->j[e];
             const double dx = grid_dx(&s->grid, xi - pt->x[j]), dy = yi - pt->y[j];
             const double r2 = dx * dx + dy * dy;
-            if (r2 >= ker->rc2)
+            const struct kernel kij = li >= 0 ? kernel_make(0.5 * (level_h(s, li) + level_h(s, j))) : *ker;
+            const struct kernel *kk = &kij;
+            if (r2 >= kk->rc2)
                 continue;
             const int ghost = j < g0;
             const double ebar = harmonic_mean(etai, ghost ? etai : pt->eta[j]);
             const double uj = ghost ? pt->uw[j] : pt->u[j], vj_ = ghost ? pt->vw[j] : pt->v[j];
-            visc_pair(monaghan, ebar, kernel_f(ker, sqrt(r2)), pt->vol[j], dx, dy, r2, ui - uj, vi - vj_, &vx, &vy,
+            visc_pair(monaghan, ebar, kernel_f(kk, sqrt(r2)), pt->vol[j], dx, dy, r2, ui - uj, vi - vj_, &vx, &vy,
                       &gxs, &gys);
         }
         dudt[row] = vx / pt->rho[i];

@@ -9,7 +9,7 @@ const char *const dt_limit_name[] = {"acoustic", "force", "viscous", "end"};
 double timestep_compute(struct sim *s, double z_visc)
 {
     const struct params *p = &s->par;
-    const double h = s->ker.h;
+    const double h = sim_h_min(s); /* the fine level's with a refinement zone (sim.h) */
     double dt = p->cfl * h / (p->cs + s->stats.umax);
     int lim = DT_ACOUSTIC;
     if (s->stats.amax > 0.0) {

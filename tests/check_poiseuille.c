@@ -100,13 +100,18 @@ int main(int argc, char **argv)
            p->scene, transient ? " (start-up)" : "", half ? " (half channel: one plate free-slip)" : "", pf.t, nf,
            (y1 - y0) / p->dx, umax, uemax);
     /* the discharge per unit width, q = the mean of u over the channel times its width
-     * (the particles stay on their lattice, so each stands for the same area), against
+     * (the particles stay on their lattice, so each stands for the same area, or its
+     * volume with a refinement zone), against
      * the closed form's integral (Simpson, 2000 intervals): what an outlet passes */
-    double q = 0.0, qe = 0.0;
+    double q = 0.0, qe = 0.0, vsum = 0.0;
     for (int i = 0; i < pf.n; i++)
-        if (pf.kind[i] == 0)
-            q += pf.u[i];
-    q *= (y1 - y0) / (nf > 0 ? nf : 1);
+        if (pf.kind[i] == 0) {
+            /* with a refinement zone the particles stand for two areas: weight by volume */
+            const double w = p->refine ? pf.m[i] / pf.rho[i] : 1.0;
+            q += pf.u[i] * w;
+            vsum += w;
+        }
+    q *= (y1 - y0) / (vsum > 0 ? vsum : 1);
     const int m = 2000;
     for (int k = 0; k <= m; k++) {
         double y = (y1 - y0) * k / m, s = free_lo ? (y1 - y0) - y : y;

@@ -61,6 +61,13 @@ expect_error "fluid block overlapping a wall" "--set fluid.debris.x1=1.62" "key 
 expect_error "dx too coarse for the outlet" "--set solids.barrier.y0=0.004" "key 'solids.barrier.y0'" "too coarse" -- $base --out "$W/r15" --set solids.barrier.y0=0.004
 expect_error "dx too coarse (--dx)" "key 'solids.barrier.y0'" "too coarse" -- $base --out "$W/r16" --dx 0.025
 expect_error "inconsistent values" "key 'domain.y1'" "must be larger" -- $base --out "$W/r17" --set domain.y1=-0.1
+# the refinement zone (resolution.refine_*): all four keys, inside the domain, three
+# coarse supports wide and high, not inside a solid
+RZ=(--set resolution.refine_x0=1.4 --set resolution.refine_x1=1.8 --set resolution.refine_y0=-0.05)
+expect_error "refinement zone: a key missing" "resolution.refine_y1" "all four" -- $base --out "$W/r30" "${RZ[@]}"
+expect_error "refinement zone outside the domain" "key 'resolution.refine_x1'" "outside the domain" -- $base --out "$W/r31" "${RZ[@]}" --set resolution.refine_y1=0.2 --set resolution.refine_x1=1.9
+expect_error "refinement zone too narrow" "key 'resolution.refine_x1'" "three kernel supports" -- $base --out "$W/r32" "${RZ[@]}" --set resolution.refine_y1=0.2 --set resolution.refine_x1=1.45
+expect_error "refinement zone inside a solid" "key 'resolution.refine_x0'" "inside the solid 'bed'" -- $base --out "$W/r33" --set resolution.refine_x0=0.2 --set resolution.refine_x1=0.4 --set resolution.refine_y0=-0.05 --set resolution.refine_y1=0.0 --set resolution.h_over_dx=1.0 --dx 0.002
 expect_error "bad command-line value" "--threads" -- $base --out "$W/r18" --threads 0
 expect_error "unknown option" "--speed" -- $base --out "$W/r19" --speed 2
 # an outlet of 1 to 2 dx is run, with a warning naming the key

@@ -533,12 +533,45 @@ t_work_share() {
     [ "$zone" = "0.0900 1.0000" ] && [ "$free" = nan ]
 }
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
+# The refinement zone (resolution.refine_*; sim.h, levels): the Newtonian Poiseuille
+# channel with its lower half at dx/2 against the closed form (the uniform test's
+# tolerance); the flume at 1 cm with a zone the front crosses by 0.4 s: particles are
+# split, the mass (fluid + outflow) stays that of t = 0 to round-off, and 1 and 2
+# threads give the same bytes. Kill and resume: restart_refine.
+t_refine() {
+    local rc=0 half=(--set resolution.refine_x0=0.0 --set resolution.refine_x1=0.012
+                     --set resolution.refine_y0=-0.01 --set resolution.refine_y1=0.02)
+    solve configs/poiseuille_newtonian.cfg --out "$OUT/refine_pn" --set numerics.integrator=leapfrog_rkl2 "${half[@]}" &&
+        "$TESTBIN/check_poiseuille" "$OUT/refine_pn/final.h5" 0.02 || rc=1
+    for th in 1 2; do
+        solve configs/flume.cfg --out "$OUT/refine_flume_$th" --dx 0.01 --until 0.4 --threads $th \
+            $(integrator_opts leapfrog_merge) --set output.interval=0 $REFINE_FLUME || return 1
+    done
+    local d="$OUT/refine_flume_1" splits
+    splits=$(awk '$1 == "splits" {print $2}' "$d/timing.txt")
+    if [ "${splits:-0}" -gt 0 ]; then echo "  flume: $splits coarse particles split on entering the zone  ok"
+    else echo "  flume: no particle split (timing.txt: ${splits:-none})  FAIL"; rc=1; fi
+    h5dump -m %.17g -d /mass/total -y -w 0 "$d/monitors.h5" | awk -F, '/^ *[0-9]/ {
+        for (i = 1; i <= NF; i++) if ($i ~ /[0-9]/) { v = $i + 0; if (n++ == 0) m0 = v; e = (v - m0) / m0; if (e < 0) e = -e; if (e > emax) emax = e } }
+        END { ok = n > 100 && emax <= 1e-12; printf "  flume: mass (fluid + outflow) over %d samples, max relative change %.2e (tolerance 1e-12)  %s\n", n, emax, ok ? "ok" : "FAIL"; exit !ok }' || rc=1
+    if h5diff -q "$OUT/refine_flume_1/final.h5" "$OUT/refine_flume_2/final.h5" /particles /particles; then
+        echo "  flume: final.h5 /particles identical for 1 and 2 threads  ok"
+    else
+        echo "  flume: final.h5 /particles differ between 1 and 2 threads  FAIL"; rc=1
+    fi
+    return $rc
+}
+REFINE_FLUME="--set resolution.refine_x0=0.6 --set resolution.refine_x1=1.2 --set resolution.refine_y0=-0.05 --set resolution.refine_y1=0.2"
+t_restart_refine() {
+    RESTART_INTEGRATOR=leapfrog_rkl2 RESTART_SET="$REFINE_FLUME" tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_refine" kill
+}
+
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
 ALL=(kernel hb_slot outlet_head neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
      poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import slurm metrics post_errors post_study
-     post_run post_uncertainty gci golden_check work_share)
+     post_run post_uncertainty gci golden_check work_share refine restart_refine)
 
 # ---------------------------------------------------------------- driver
 

@@ -24,7 +24,8 @@
 /*
  * The numerics signature of a run: the lines of its physics-only config dump
  * (cfg_dump: every key of the table, defaults filled in, in the table's order) under
- * numerics., material. and eos., and resolution.h_over_dx; not numerics.sort_every,
+ * numerics., material. and eos., resolution.h_over_dx and the refinement zone's
+ * resolution.refine_* (absent on a uniform run); not numerics.sort_every,
  * the round-off member (post_case.sort_every). Read off the key table, so a key added
  * to it joins the signature by itself: the hand-written list this replaces had
  * missed the free-surface thresholds, the MLS floor and the wall clamp (4300b9d) and
@@ -32,7 +33,8 @@
  */
 static int numerics_signature(const char *dump, char *out, size_t cap)
 {
-    static const char *const prefix[] = {"numerics.", "material.", "eos.", "resolution.h_over_dx "};
+    static const char *const prefix[] = {"numerics.", "material.", "eos.", "resolution.h_over_dx ",
+                                         "resolution.refine_"};
     size_t len = 0;
     out[0] = '\0';
     for (const char *line = dump; *line;) {

@@ -96,19 +96,28 @@ enum sim_status {
 
 /*
  * Resolution levels (resolution.refine_*; Vacondio et al. 2013, Comput. Methods Appl.
- * Mech. Engrg. 256, 132, for the splitting; the symmetric mean smoothing length as in
- * their variable-resolution scheme). Level 0 has the scene's spacing dx, smoothing
- * length h and mass rho dx^2; level 1, the particles inside the refinement zone, dx/2,
- * h/2 and a quarter of the mass. Pair (i, j) uses the kernel of the mean smoothing
- * length h_ij = (h_i + h_j)/2, kers[lev_i + lev_j] (h, 3h/4, h/2), so grad_i W_ij =
- * -grad_j W_ji and the pair forces stay antisymmetric: momentum is conserved as on
- * one level. A particle's level is derived from its mass (below half the level-0 mass
- * rho0 dx^2: level 1), so checkpoints carry it without a field of their own. A coarse
- * fluid particle found inside the zone after a step is split into four children on
- * the fine lattice around it (at +-dx/4), each with a quarter of its mass and its
- * velocity and density: mass and momentum are exactly those of the parent. Fine
- * particles that leave the zone stay fine (no merging). One time step for all: the
- * fine level's.
+ * Mech. Engrg. 256, 132, for the splitting). Level 0 has the scene's spacing dx,
+ * smoothing length h and mass rho dx^2; level 1, the particles inside the refinement
+ * zone, dx/2 and a quarter of the mass, and a smoothing length that grades from h at
+ * the zone's edge to h/2 one coarse support (lv.band) inside it (level_h_at), so that
+ * a particle split at the edge keeps its parent's kernel. Pair (i, j) uses the mean
+ * smoothing length h_ij = (h_i + h_j)/2, so grad_i W_ij = -grad_j W_ji.
+ *
+ * Where the smoothing length varies within a particle's support (the junction of the
+ * lattices and the graded band), its pressure term takes the difference form
+ * -L_i sum (P_j - P_i) grad W V (sph.c, sph_rates): the sum form's error
+ * 2 P_i sum grad W V, zero on one lattice by symmetry, is not zero there (the two
+ * lattices' quadrature errors differ), and on the refined tank at rest it pulled
+ * the sides together at 2 % of g and left 3.8 % pressure errors after 1 s (0.98 %
+ * with the difference form; docs/validation.md). There the pair forces are not
+ * antisymmetric: momentum is conserved to the truncation error, not to round-off.
+ *
+ * A particle's level is derived from its mass (below half the level-0 mass rho0 dx^2:
+ * level 1), so checkpoints carry it without a field of their own. A coarse fluid
+ * particle found inside the zone after a step is split into four children on the fine
+ * lattice around it (at +-dx/4), each with a quarter of its mass and its velocity and
+ * density: mass and momentum are exactly those of the parent. Fine particles that
+ * leave the zone stay fine (no merging). One time step for all: the fine level's.
  */
 struct levels {
     int n;                  /* 1: uniform (all level 0); 2: a refinement zone */
@@ -239,8 +248,10 @@ static inline int sim_in_zone(const struct params *p, double x, double y)
 
 /* Particle i's smoothing length with levels (struct levels): h on level 0; on level 1
  * h/2 deeper than lv.band inside the zone, growing linearly to h at its edge. Why the
- * grading: at a jump of h the pair sums of a uniform field are not uniform (the mean
- * kernel changes from one neighbour to the next). */
+ * grading: a particle split at the edge keeps its parent's kernel, and its children
+ * shrink theirs as they move in. (On the refined tank a band of 0, h and 2h gave 4.3,
+ * 5.0 and 3.8 % pressure errors before the difference form of the pressure term:
+ * not the grading but the form decides the error at rest.) */
 static inline double level_h_at(const struct sim *s, int i)
 {
     const double h = s->ker.h;

@@ -399,6 +399,8 @@ struct rate_acc {
     double dsum;       /* delta-SPH sum D_i */
     double vx, vy, gxs, gys; /* viscous term and its Gershgorin sums */
     double ujdj, vjdj; /* sum u_j (du_j . grad W V) */
+    double zx, zy;     /* levels: sum grad W V, and whether a neighbour has another smoothing length */
+    int mixed;
 };
 
 /* Quantities of particle i the rates pass reads for every pair. */
@@ -420,6 +422,11 @@ PAIR_INLINE void rate_pair(const struct sim *s, struct rate_acc *a, const struct
     const double pij = p->pi + pt->p[j];
     a->ax -= pij * gwx;
     a->ay -= pij * gwy;
+    if (li >= 0) {
+        a->zx += gwx;
+        a->zy += gwy;
+        a->mixed |= s->lv.h[j] != s->lv.h[li];
+    }
     /* continuity: velocity divergence, and the shifting (ALE) terms */
     a->div += (uj - p->ui) * gwx + (vjv - p->vi) * gwy;
     a->di += p->sxi * gwx + p->syi * gwy;
@@ -483,6 +490,19 @@ void sph_rates(struct sim *s, int viscous)
                 rate_pair(s, &a, &p, pc->j[e], pc->f[e], 1, 0, 0, -1);
             for (int e = pc->mid[row]; e < pc->end[row]; e++)
                 rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, 0, 0, -1);
+        }
+        if (li >= 0 && a.mixed && pt->lambda[i] >= par->fs_lambda_inner) {
+            /* levels, where the two lattices meet: the pressure term in the difference
+             * form -sum (P_j - P_i) grad W V, which a constant pressure leaves at rest.
+             * The sum form's error 2 P_i sum grad W V vanishes on one lattice by symmetry
+             * but not at the junction of two, where the lattice sums' quadrature errors
+             * (1e-3 at h/dx = 2) differ: measured on the refined tank at t = 0, it pulled
+             * the two sides together at 2 % of g (sim.h). Interior particles only: at a free
+             * surface the difference form lets the surface tear (tensile instability). */
+            const double dpx = -a.ax - 2.0 * p.pi * a.zx, dpy = -a.ay - 2.0 * p.pi * a.zy; /* sum (P_j - P_i) grad W V */
+            const double *l = s->lmat + 3 * row;
+            a.ax = -(l[0] * dpx + l[1] * dpy);
+            a.ay = -(l[1] * dpx + l[2] * dpy);
         }
         const double inv_rho = 1.0 / p.rhoi;
         /* ALE terms: sum [u_j d_j + u_i d_i] - u_i sum (d_j - d_i) = sum u_j d_j + u_i (2 di - dj) */

@@ -534,8 +534,8 @@ t_work_share() {
 }
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 # The refinement zone (resolution.refine_*; sim.h, levels): the Newtonian Poiseuille
-# channel with its lower half at dx/2 against the closed form (the uniform test's
-# tolerance); the flume at 1 cm with a zone the front crosses by 0.4 s: particles are
+# channel with its lower half at dx/2 against the closed form, and the tank at rest
+# with its left half at dx/2 (the uniform tests' tolerances); the flume at 1 cm with a zone the front crosses by 0.4 s: particles are
 # split, the mass (fluid + outflow) stays that of t = 0 to round-off, and 1 and 2
 # threads give the same bytes. Kill and resume: restart_refine.
 t_refine() {
@@ -543,6 +543,10 @@ t_refine() {
                      --set resolution.refine_y0=-0.01 --set resolution.refine_y1=0.02)
     solve configs/poiseuille_newtonian.cfg --out "$OUT/refine_pn" --set numerics.integrator=leapfrog_rkl2 "${half[@]}" &&
         "$TESTBIN/check_poiseuille" "$OUT/refine_pn/final.h5" 0.02 || rc=1
+    solve configs/hydrostatic.cfg --out "$OUT/refine_tank" $(integrator_opts leapfrog_rkl2) --set numerics.cfl=1.25 \
+        --set resolution.refine_x0=-0.05 \
+        --set resolution.refine_x1=0.2 --set resolution.refine_y0=-0.05 --set resolution.refine_y1=0.3 &&
+        "$TESTBIN/check_hydrostatic" "$OUT/refine_tank/final.h5" || rc=1
     for th in 1 2; do
         solve configs/flume.cfg --out "$OUT/refine_flume_$th" --dx 0.01 --until 0.4 --threads $th \
             $(integrator_opts leapfrog_merge) --set output.interval=0 $REFINE_FLUME || return 1

@@ -229,7 +229,15 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
                         free_slip = segs[k].free_slip; /* a corner: the first face's */
                     }
                 }
-                if (!(best < support))
+                /* a fine ghost (a refinement zone) serves pairs of the local smoothing
+                 * length h_g: with |grad h| <= 1/4 (sim.h) a fluid neighbour within
+                 * h_g + h_j lies within 8/3 h_g */
+                double depth = support;
+                if (npt == 4) {
+                    const double dz = level_depth(&s->lv, x, y), t = dz <= 0.0 ? 0.0 : dz >= s->lv.band ? 1.0 : dz / s->lv.band;
+                    depth = fmin(support, 8.0 / 3.0 * p->h * (1.0 - 0.5 * t));
+                }
+                if (!(best < depth))
                     continue;
                 if (ng == gcap) {
                     gcap = gcap ? 2 * gcap : 4096;

@@ -46,6 +46,7 @@ static void sim_setup_common(struct sim *s, const struct params *par)
     struct levels *lv = &s->lv;
     lv->n = par->refine ? 2 : 1;
     lv->band = 2.0 * par->h; /* one coarse kernel support */
+    lv->split_depth = 0.5 * par->h; /* an eighth of the band: h_ij there within 6 % of h */
     const double tol = 1e-9;
     lv->edge[0] = par->rz_x0 <= par->dom_x0 + tol ? -INFINITY : par->rz_x0;
     lv->edge[1] = par->rz_x1 >= par->dom_x1 - tol ? INFINITY : par->rz_x1;
@@ -193,7 +194,8 @@ void sim_reserve(struct sim *s, int cap)
 
 /* Split every coarse fluid particle inside the refinement zone into four on the fine
  * lattice around it (struct levels): in index order, so the same bits on any number of
- * threads. A child that lands inside a solid is put back by the wall clamp after it. */
+ * threads; once the deepest is lv.split_depth inside (struct levels: batches). A child
+ * that lands inside a solid is put back by the wall clamp after it. */
 static void split_entering(struct sim *s)
 {
     struct particles *pt = &s->pt;
@@ -202,9 +204,13 @@ static void split_entering(struct sim *s)
         return;
     const double m_split = s->lv.m_split;
     int count = 0;
+    double deepest = -INFINITY;
     for (int i = pt->n_ghost; i < pt->n; i++)
-        count += pt->m[i] >= m_split && sim_in_zone(par, pt->x[i], pt->y[i]);
-    if (!count)
+        if (pt->m[i] >= m_split && sim_in_zone(par, pt->x[i], pt->y[i])) {
+            count++;
+            deepest = fmax(deepest, level_depth(&s->lv, pt->x[i], pt->y[i]));
+        }
+    if (!count || deepest < s->lv.split_depth)
         return;
     sim_reserve(s, pt->n + 3 * count);
     const double d = 0.25 * par->dx;
@@ -306,9 +312,14 @@ static void remove_outflow(struct sim *s)
     if (!(s->par.outflow_x < INFINITY))
         return;
     const int g = pt->n_ghost, nf = pt->n_fluid;
+    /* with a refinement zone in batches, once one particle is h past the plane: each
+     * removal invalidates the neighbour lists, and the zone's fine particles leave four
+     * times as often (the 5 mm flume rebuilt its lists every 4 steps); a particle past
+     * the plane has left the flume either way, and the rule reads positions alone */
+    const double reach = s->par.refine ? s->par.outflow_x + s->par.h : s->par.outflow_x;
     int any = 0;
     for (int k = 0; k < nf && !any; k++)
-        any = pt->x[g + k] > s->par.outflow_x;
+        any = pt->x[g + k] > reach;
     if (!any)
         return;
     unsigned char *keep = xmalloc((size_t)nf);

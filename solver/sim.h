@@ -116,12 +116,18 @@ enum sim_status {
  * level 1), so checkpoints carry it without a field of their own. A coarse fluid
  * particle found inside the zone after a step is split into four children on the fine
  * lattice around it (at +-dx/4), each with a quarter of its mass and its velocity and
- * density: mass and momentum are exactly those of the parent. Fine particles that
- * leave the zone stay fine (no merging). One time step for all: the fine level's.
+ * density: mass and momentum are exactly those of the parent. Splits come in batches:
+ * when the deepest coarse particle inside the zone is lv.split_depth inside it, all of
+ * them are split, so that a batch, not each step, invalidates the neighbour lists and
+ * everything cached at their positions (split one by one, the 5 mm flume rebuilt its
+ * lists every 4 steps). The rule reads the positions alone: a resumed run splits
+ * where the uninterrupted one did. Fine particles that leave the zone stay fine (no
+ * merging). One time step for all: the fine level's.
  */
 struct levels {
     int n;                  /* 1: uniform (all level 0); 2: a refinement zone */
     double band;            /* width of the zone's edge band over which h grades, m */
+    double split_depth;     /* a batch of splits when a coarse particle is this deep inside, m */
     double edge[4];         /* the zone's x0, x1, y0, y1; -+inf where it lies on the domain's
                              * boundary (nothing coarse beyond it) */
     double mls_det_ref[2], mls_sum_ref[2]; /* boundary.c's references, by the ghost's level */
@@ -246,6 +252,13 @@ static inline int sim_in_zone(const struct params *p, double x, double y)
     return p->refine && x > p->rz_x0 && x < p->rz_x1 && y > p->rz_y0 && y < p->rz_y1;
 }
 
+/* How deep (x, y) lies inside the zone: the distance to its nearest edge that has
+ * coarse particles beyond it, m (negative outside). */
+static inline double level_depth(const struct levels *lv, double x, double y)
+{
+    return fmin(fmin(x - lv->edge[0], lv->edge[1] - x), fmin(y - lv->edge[2], lv->edge[3] - y));
+}
+
 /* Particle i's smoothing length with levels (struct levels): h on level 0; on level 1
  * h/2 deeper than lv.band inside the zone, growing linearly to h at its edge. Why the
  * grading: a particle split at the edge keeps its parent's kernel, and its children
@@ -258,9 +271,7 @@ static inline double level_h_at(const struct sim *s, int i)
     if (!s->lv.lev[i])
         return h;
     const struct levels *lv = &s->lv;
-    const double x = s->pt.x[i], y = s->pt.y[i];
-    /* the distance to the nearest edge that has coarse particles beyond it */
-    double d = fmin(fmin(x - lv->edge[0], lv->edge[1] - x), fmin(y - lv->edge[2], lv->edge[3] - y));
+    double d = level_depth(lv, s->pt.x[i], s->pt.y[i]);
     d = d <= 0.0 ? 0.0 : d >= lv->band ? 1.0 : d / lv->band;
     return h * (1.0 - 0.5 * d);
 }

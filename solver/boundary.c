@@ -89,7 +89,7 @@ static void ghost_row(struct sim *s, int g, double gx, double gy)
         const double hij = ml ? 0.5 * (kg.h + level_h(s, j)) : kg.h;
         if (r2 >= (ml ? 4.0 * hij * hij : ker->rc2))
             continue;
-        const double w = (ml ? kernel_w_h(hij, sqrt(r2)) : kernel_w(ker, sqrt(r2))) * pt->vol[j];
+        const double w = (ml ? kernel_w_ih(1.0 / hij, sqrt(r2)) : kernel_w(ker, sqrt(r2))) * pt->vol[j];
         const double b1 = dx * ker->inv_h, b2 = dy * ker->inv_h;
         jout[out] = j;
         wout[out] = w;

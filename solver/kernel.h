@@ -52,17 +52,18 @@ static inline double kernel_f(const struct kernel *k, double r)
     return -k->f_c * t * t * t;
 }
 
-/* W(r) and F(r) for a smoothing length h given per pair (the levels of sim.h). */
-static inline double kernel_w_h(double h, double r)
+/* W(r) and F(r) for a smoothing length given per pair (the levels of sim.h), by its
+ * inverse ih = 1/h: one division per pair, shared by both. */
+static inline double kernel_w_ih(double ih, double r)
 {
-    const double q = r / h, t = 1.0 - 0.5 * q, t2 = t * t;
-    return 7.0 / (4.0 * M_PI * h * h) * t2 * t2 * (2.0 * q + 1.0);
+    const double q = r * ih, t = 1.0 - 0.5 * q, t2 = t * t;
+    return 7.0 / (4.0 * M_PI) * ih * ih * t2 * t2 * (2.0 * q + 1.0);
 }
 
-static inline double kernel_f_h(double h, double r)
+static inline double kernel_f_ih(double ih, double r)
 {
-    const double t = 1.0 - 0.5 * r / h, h2 = h * h;
-    return -35.0 / (4.0 * M_PI * h2 * h2) * t * t * t;
+    const double t = 1.0 - 0.5 * r * ih, ih2 = ih * ih;
+    return -35.0 / (4.0 * M_PI) * ih2 * ih2 * t * t * t;
 }
 
 #endif

@@ -46,6 +46,7 @@ static void sim_setup_common(struct sim *s, const struct params *par)
     struct levels *lv = &s->lv;
     lv->n = par->refine ? 2 : 1;
     lv->band = 2.0 * par->h; /* one coarse kernel support */
+    lv->half_inv_h = 0.5 / par->h;
     lv->split_depth = 0.5 * par->h; /* an eighth of the band: h_ij there within 6 % of h */
     const double tol = 1e-9;
     lv->edge[0] = par->rz_x0 <= par->dom_x0 + tol ? -INFINITY : par->rz_x0;

@@ -128,6 +128,7 @@ struct levels {
     int n;                  /* 1: uniform (all level 0); 2: a refinement zone */
     double band;            /* width of the zone's edge band over which h grades, m */
     double split_depth;     /* a batch of splits when a coarse particle is this deep inside, m */
+    double half_inv_h;      /* 1/(2h): (h_i + h_j)/(2h), the delta term's h_ij/h */
     double edge[4];         /* the zone's x0, x1, y0, y1; -+inf where it lies on the domain's
                              * boundary (nothing coarse beyond it) */
     double mls_det_ref[2], mls_sum_ref[2]; /* boundary.c's references, by the ghost's level */

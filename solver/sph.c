@@ -73,6 +73,8 @@ static inline double harmonic_mean(double a, double b)
 
 #define PAIR_INLINE static inline __attribute__((always_inline))
 
+enum { CHUNK_MAX = 64 }; /* the gradients pass's chunk of pairs (grad_row) */
+
 /* ------------------------------------------------------------ the pair cache (sim.h) */
 
 static void pairs_reserve(struct sim *s)
@@ -156,7 +158,7 @@ static inline void pairs_kernel(const struct sim *s, const int e0, const int e1,
         const int *restrict cj = s->pc.j;
         const double hi = level_h(s, li);
         for (int e = e0; e < e1; e++)
-            cf[e] = kernel_f_h(0.5 * (hi + level_h(s, cj[e])), sqrt(cf[e]));
+            cf[e] = kernel_f_ih(2.0 / (hi + level_h(s, cj[e])), sqrt(cf[e]));
         return;
     }
 #pragma omp simd
@@ -224,14 +226,32 @@ PAIR_INLINE void grad_kernel(const struct sim *s, const int e0, const int e1, do
                     * pair's mean spacing */
         const int *restrict cj = s->pc.j;
         const double hi = level_h(s, li), di = level_dx(s, li);
-        for (int e = e0; e < e1; e++) {
-            const int j = cj[e];
-            const double hij = 0.5 * (hi + level_h(s, j)), r = sqrt(cf[e]);
-            if (do_shift) {
-                const double wr = kernel_w_h(hij, r) / kernel_w_h(hij, 0.5 * (di + level_dx(s, j)));
-                shf[e - e0] = 1.0 + R * (nexp == 4.0 ? (wr * wr) * (wr * wr) : pow(wr, nexp));
+        double hj[CHUNK_MAX];
+        for (int e = e0; e < e1; e++) /* the gathers apart, so that the loop below vectorises */
+            hj[e - e0] = level_h(s, cj[e]);
+        if (do_shift) {
+            double dj[CHUNK_MAX];
+            for (int e = e0; e < e1; e++)
+                dj[e - e0] = level_dx(s, cj[e]);
+            if (nexp == 4.0) {
+#pragma omp simd
+                for (int e = e0; e < e1; e++) {
+                    const double ih = 2.0 / (hi + hj[e - e0]), r = sqrt(cf[e]);
+                    const double wr = kernel_w_ih(ih, r) / kernel_w_ih(ih, 0.5 * (di + dj[e - e0])), w2 = wr * wr;
+                    shf[e - e0] = 1.0 + R * w2 * w2;
+                    cf[e] = kernel_f_ih(ih, r);
+                }
+            } else {
+                for (int e = e0; e < e1; e++) {
+                    const double ih = 2.0 / (hi + hj[e - e0]), r = sqrt(cf[e]);
+                    shf[e - e0] = 1.0 + R * pow(kernel_w_ih(ih, r) / kernel_w_ih(ih, 0.5 * (di + dj[e - e0])), nexp);
+                    cf[e] = kernel_f_ih(ih, r);
+                }
             }
-            cf[e] = kernel_f_h(hij, r);
+        } else {
+#pragma omp simd
+            for (int e = e0; e < e1; e++)
+                cf[e] = kernel_f_ih(2.0 / (hi + hj[e - e0]), sqrt(cf[e]));
         }
         return;
     }
@@ -293,7 +313,7 @@ PAIR_INLINE void grad_row(const struct sim *s, struct grad_acc *a, const int e0,
                           const double rhoi, const int do_shift, const double inv_wdx, const double R,
                           const double nexp, const int li)
 {
-    enum { CHUNK = 64 };
+    enum { CHUNK = CHUNK_MAX };
     double shf[CHUNK];
     for (int c0 = e0; c0 < e1; c0 += CHUNK) {
         const int c1 = c0 + CHUNK < e1 ? c0 + CHUNK : e1, cm = mid < c0 ? c0 : mid < c1 ? mid : c1;
@@ -441,7 +461,7 @@ PAIR_INLINE void rate_pair(const struct sim *s, struct rate_acc *a, const struct
     const double grxj = ghost ? p->grxi : pt->grx[j], gryj = ghost ? p->gryi : pt->gry[j];
     const double psi = (2.0 * (rhoj - p->rhoi) + (p->grxi + grxj) * dx + (p->gryi + gryj) * dy) * FV;
     if (li >= 0) /* levels: the pair's delta h_ij cs (sim.h) */
-        a->dsum -= psi * (0.5 * (level_h(s, li) + level_h(s, j)) / s->ker.h);
+        a->dsum -= psi * ((level_h(s, li) + level_h(s, j)) * s->lv.half_inv_h);
     else
         a->dsum -= psi;
     /* viscous Laplacian, harmonic mean of the viscosities */

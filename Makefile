@@ -19,6 +19,8 @@
 #   make acc-ensemble    the merged leapfrog (RKL2, RKL1) and variants against RK4 with round-off members, I25-H2 at 5 mm (~95 min)
 #   make reference-theta25   the seven theta = 25 deg cases at 2.5 mm (fast path) against the study
 #   make reference-theta15-35   the fourteen theta = 15 and 35 deg cases at 2.5 mm (fast path)
+#   make refine-theta25  I25, I25-H0, I25-H2 at 1 cm and 5 mm, uniform and with a zone at half the
+#                        spacing around the dam (docs/reference/; ~45 min)
 #                        (docs/reference/; ~100 min)
 #   make work-share      the shares of I25-H2's debris at rest and near the outlet, 1 cm and 5 mm
 #                        (reports/validation/; ~4 min)
@@ -116,7 +118,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 refine-theta25 sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -251,6 +253,9 @@ reference-theta25: all
 
 reference-theta15-35: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/reference_theta15_35.sh
+
+refine-theta25: all
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/refine_theta25.sh
 
 validate-dambreak: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_dambreak.sh

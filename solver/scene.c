@@ -172,8 +172,9 @@ int scene_build(struct sim *s, char *msg, size_t msgn)
         lattice_range(p->fluid[b].x0, p->fluid[b].x1, dx, &i0, &i1);
         lattice_range(p->fluid[b].y0, p->fluid[b].y1, dx, &j0, &j1);
         if (i1 >= i0 && j1 >= j0) {
-            if (!p->refine) {
-                nf += (i1 - i0 + 1) * (j1 - j0 + 1);
+            const long cells = (i1 - i0 + 1) * (j1 - j0 + 1);
+            if (!p->refine || cells > 50000000L) { /* too many either way: refused below, uncounted */
+                nf += cells;
                 continue;
             }
             for (long j = j0; j <= j1; j++)

@@ -24,6 +24,8 @@ cp $F/scene.cfg $F/config/corpus/fuzz_scene.cfg
     > $F/config/corpus/flume_sets.cfg
 { cat $F/scene.cfg; printf '%%%%\nsolids.barrier.enabled=false\nmonitors.sections.II.x1=0.5\nnumerics.integrator=rk4_rkl2\n'; } \
     > $F/config/corpus/fuzz_scene_sets.cfg
+{ cat $F/scene.cfg; printf '%%%%\nresolution.refine_x0=0.0\nresolution.refine_x1=0.2\nresolution.refine_y0=-0.05\nresolution.refine_y1=0.15\n'; } \
+    > $F/config/corpus/fuzz_scene_refine.cfg
 "$BIN/dfsph-solve" $F/scene.cfg --print-config > $F/config/corpus/fuzz_scene_resolved.cfg
 
 # checkpoint, monitors: a short run of the fuzz scene (checkpoints every 5 ms)

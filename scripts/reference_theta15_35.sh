@@ -11,14 +11,5 @@ set -euo pipefail
 . scripts/validation_lib.sh
 REF=${REF:-docs/reference}
 mkdir -p "$REF"
-if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
-    "$BIN/dfsph-sweep" init fast_theta15_35 --results "$RESULTS"
-    st=0
-    "$BIN/dfsph-sweep" run fast_theta15_35 --results "$RESULTS" -j 1 --threads 2 || st=$?
-    [ $st -eq 0 ] || { echo "reference_theta15_35.sh: dfsph-sweep run ended with $st (75: interrupted, run again)"; exit $st; }
-fi
-"$BIN/dfsph-post" "$RESULTS/fast_theta15_35.db" --uncertainty none --no-figures --tables "$RESULTS/fast_theta15_35"
-cp "$RESULTS/fast_theta15_35/table2.csv" "$REF/table2_fast_theta15_35.csv"
-cp "$RESULTS/fast_theta15_35/table2.md" "$REF/table2_fast_theta15_35.md"
-reference_provenance fast_theta15_35 "$REF/fast_theta15_35.txt"
+reference_study fast_theta15_35 -j 1 --threads 2
 cat "$REF/table2_fast_theta15_35.md" "$REF/fast_theta15_35.txt"

@@ -15,16 +15,7 @@ REF=${REF:-docs/reference}
 mkdir -p "$REF"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
-    "$BIN/dfsph-sweep" init fast_theta25 --results "$RESULTS"
-    st=0
-    "$BIN/dfsph-sweep" run fast_theta25 --results "$RESULTS" -j 1 --threads 2 || st=$?
-    [ $st -eq 0 ] || { echo "reference_theta25.sh: dfsph-sweep run ended with $st (75: interrupted, run again)"; exit $st; }
-fi
-DB=$RESULTS/fast_theta25.db
-"$BIN/dfsph-post" "$DB" --uncertainty none --no-figures --tables "$RESULTS/fast_theta25"
-cp "$RESULTS/fast_theta25/table2.csv" "$REF/table2_fast_theta25.csv"
-cp "$RESULTS/fast_theta25/table2.md" "$REF/table2_fast_theta25.md"
+reference_study fast_theta25 -j 1 --threads 2
 
 # the comparison: columns of table2.csv by name; the study's values in its units (cm into m)
 awk -F'\t' -v OFS='\t' '!/^#/ && $1 != "id" { print $1, $4, $5, $7, $9, $10, $11, $12 }' \
@@ -64,5 +55,4 @@ rev=$(git rev-parse --short HEAD 2>/dev/null || echo '?')
     echo "|---|---:|---:|---:|---:|---:|---:|---:|"
     cat "$tmp/rows.md"
 } >"$REF/fast_theta25_vs_study.md"
-reference_provenance fast_theta25 "$REF/fast_theta25.txt"
 cat "$REF/fast_theta25_vs_study.md" "$REF/fast_theta25.txt"

@@ -13,15 +13,5 @@ set -euo pipefail
 . scripts/validation_lib.sh
 REF=${REF:-docs/reference}
 mkdir -p "$REF"
-if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
-    "$BIN/dfsph-sweep" init refine_theta25 --results "$RESULTS"
-    st=0
-    "$BIN/dfsph-sweep" run refine_theta25 --results "$RESULTS" -j 2 --threads 1 || st=$?
-    [ $st -eq 0 ] || { echo "refine_theta25.sh: dfsph-sweep run ended with $st (75: interrupted, run again)"; exit $st; }
-fi
-"$BIN/dfsph-post" "$RESULTS/refine_theta25.db" --uncertainty none --no-figures --tables "$RESULTS/refine_theta25"
-cp "$RESULTS/refine_theta25/table2.csv" "$REF/table2_refine_theta25.csv"
-cp "$RESULTS/refine_theta25/table2.md" "$REF/table2_refine_theta25.md"
-reference_provenance refine_theta25 "$REF/refine_theta25.txt"
-sed -i 's/^runs = .*/runs = two at a time, 1 thread each (dfsph-sweep run -j 2 --threads 1)/' "$REF/refine_theta25.txt"
+reference_study refine_theta25 -j 2 --threads 1
 cat "$REF/table2_refine_theta25.md" "$REF/refine_theta25.txt"

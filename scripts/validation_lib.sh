@@ -25,10 +25,10 @@ run_study() {
         { echo "$(basename "$0"): dfsph-sweep run $1 ended with $st (75: interrupted, run again)"; exit $st; }
 }
 
-# reference_provenance STUDY FILE: for a set of runs committed in docs/reference/, the
-# commit of the table, the code version of the runs, the machine, and each case's
-# status, wall time and attempts with their sum as `wall_s = N` (the study's database
-# in RESULTS).
+# reference_provenance STUDY FILE [RUNS]: for a set of runs committed in docs/reference/,
+# the commit of the table, the code version of the runs, the machine, how they ran
+# (RUNS; default one at a time on 2 threads), and each case's status, wall time and
+# attempts with their sum as `wall_s = N` (the study's database in RESULTS).
 reference_provenance() {
     local db=$RESULTS/$1.db rev
     rev=$(git rev-parse --short HEAD 2>/dev/null || echo '?')
@@ -36,11 +36,29 @@ reference_provenance() {
         echo "commit = $rev (this table); solver = $(cat "$RESULTS/$1"/*/status 2>/dev/null |
             awk '$1 == "code_version" { print $2 }' | sort -u | paste -sd ' ') (the runs' code_version)"
         echo "machine = $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')"
-        echo "runs = one at a time, 2 threads (dfsph-sweep run -j 1 --threads 2)"
+        echo "runs = ${3:-one at a time, 2 threads (dfsph-sweep run -j 1 --threads 2)}"
         sqlite3 -separator ' ' "$db" "SELECT 'case ' || id || ' ' || status || ' wall_s = ' || printf('%.0f', wall_s) ||
             ' attempts = ' || attempts FROM cases WHERE in_study = 1 ORDER BY seq"
         echo "wall_s = $(sqlite3 "$db" "SELECT printf('%.0f', sum(wall_s)) FROM cases WHERE in_study = 1")"
     } >"$2"
+}
+
+# reference_study STUDY RUN_OPTIONS...: a study committed in docs/reference/ ($REF): run
+# it (unless VALIDATE_NO_RUN=1) with dfsph-sweep run RUN_OPTIONS, post-process it, copy
+# its table2.csv and .md to $REF/table2_STUDY.* and write $REF/STUDY.txt
+# (reference_provenance).
+reference_study() {
+    local study=$1 st=0
+    shift
+    if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
+        "$BIN/dfsph-sweep" init "$study" --results "$RESULTS"
+        "$BIN/dfsph-sweep" run "$study" --results "$RESULTS" "$@" || st=$?
+        [ $st -eq 0 ] || { echo "$study: dfsph-sweep run ended with $st (75: interrupted, run again)"; exit $st; }
+    fi
+    "$BIN/dfsph-post" "$RESULTS/$study.db" --uncertainty none --no-figures --tables "$RESULTS/$study"
+    cp "$RESULTS/$study/table2.csv" "$REF/table2_$study.csv"
+    cp "$RESULTS/$study/table2.md" "$REF/table2_$study.md"
+    reference_provenance "$study" "$REF/$study.txt" "dfsph-sweep run $*"
 }
 
 # Each script writes one section of the report between "<!-- NAME:begin" and

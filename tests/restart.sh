@@ -74,10 +74,14 @@ kill)
     d="$W/kill"; rm -rf "$d" "$d.log"
     RANDOM=${RESTART_SEED:-4242}
     kills=0
+    # the longest delay: 0.4 s, or an eighth of the uninterrupted run's wall on a machine
+    # where that is shorter (a fast machine finished the run before the third kill)
+    dmax=$(awk '$1 == "wall" { w = $2 / 8; printf "%.3f", w < 0.4 ? w : 0.4 }' "$W/ref/timing.txt" 2>/dev/null)
+    [ -n "$dmax" ] || dmax=0.4
     for round in 1 2 3 4 5; do
-        # 0 to 0.4 s after 1 to 3 new checkpoints: anywhere in a step, a checkpoint, a snapshot
+        # 0 to dmax s after 1 to 3 new checkpoints: anywhere in a step, a checkpoint, a snapshot
         ncp=$((1 + RANDOM % 3))
-        delay=$(awk -v r=$RANDOM 'BEGIN { printf "%.2f", 0.4 * r / 32767 }')
+        delay=$(awk -v r=$RANDOM -v m="$dmax" 'BEGIN { printf "%.2f", m * r / 32767 }')
         args=(); [ $round -gt 1 ] && args=(--resume)
         st=$(run_and_signal "$d" KILL $ncp "$delay" "${args[@]}")
         echo "  round $round: SIGKILL $delay s after $ncp new checkpoints -> exit $st"

@@ -46,6 +46,34 @@ void particles_alloc(struct particles *pt, int n_ghost, int cap)
     pt->vw = a[k++];
 }
 
+void particles_grow(struct particles *pt, int cap)
+{
+    if (cap <= pt->cap)
+        return;
+    struct particles np;
+    particles_alloc(&np, pt->n_ghost, cap);
+    const size_t n = (size_t)pt->n * sizeof(double), ng = (size_t)pt->n_ghost * sizeof(double);
+#define COPY(f) memcpy(np.f, pt->f, n);
+    PARTICLE_DOUBLE_FIELDS(COPY)
+#undef COPY
+    memcpy(np.id, pt->id, (size_t)pt->n * sizeof(int64_t));
+#define COPYG(f) memcpy(np.f, pt->f, ng);
+    COPYG(ix) COPYG(iy) COPYG(nx) COPYG(ny) COPYG(dist) COPYG(uw) COPYG(vw)
+#undef COPYG
+    np.n = pt->n;
+    np.n_fluid = pt->n_fluid;
+    particles_free(pt);
+    *pt = np;
+}
+
+void particles_copy(struct particles *pt, int dst, int src)
+{
+#define COPY1(f) pt->f[dst] = pt->f[src];
+    PARTICLE_DOUBLE_FIELDS(COPY1)
+#undef COPY1
+    pt->id[dst] = pt->id[src];
+}
+
 void particles_free(struct particles *pt)
 {
     free(pt->block);

@@ -56,6 +56,12 @@ struct particles {
 void particles_alloc(struct particles *pt, int n_ghost, int cap);
 void particles_free(struct particles *pt);
 
+/* Room for cap particles, the contents kept (a no-op if there is room already). */
+void particles_grow(struct particles *pt, int cap);
+
+/* Every field of particle src into particle dst (fluid particles: ghost geometry is not copied). */
+void particles_copy(struct particles *pt, int dst, int src);
+
 /* Keep only fluid particles with keep[i - n_ghost] != 0, in their order. */
 void particles_compact(struct particles *pt, const unsigned char *keep);
 

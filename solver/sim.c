@@ -166,25 +166,7 @@ void sim_reserve(struct sim *s, int cap)
     if (cap <= pt->cap)
         return;
     cap += cap / 4;
-    struct particles np;
-    particles_alloc(&np, pt->n_ghost, cap);
-#define COPY(f) memcpy(np.f, pt->f, (size_t)pt->n * sizeof(double));
-    COPY(x) COPY(y) COPY(u) COPY(v) COPY(rho) COPY(m) COPY(p) COPY(vol) COPY(eta) COPY(gdot) COPY(grx) COPY(gry)
-    COPY(sux) COPY(suy) COPY(lambda) COPY(fu) COPY(fv) COPY(frho)
-#undef COPY
-    memcpy(np.id, pt->id, (size_t)pt->n * sizeof(int64_t));
-    const size_t ng = (size_t)pt->n_ghost * sizeof(double);
-    memcpy(np.ix, pt->ix, ng);
-    memcpy(np.iy, pt->iy, ng);
-    memcpy(np.nx, pt->nx, ng);
-    memcpy(np.ny, pt->ny, ng);
-    memcpy(np.dist, pt->dist, ng);
-    memcpy(np.uw, pt->uw, ng);
-    memcpy(np.vw, pt->vw, ng);
-    np.n = pt->n;
-    np.n_fluid = pt->n_fluid;
-    particles_free(pt);
-    *pt = np;
+    particles_grow(pt, cap);
     grow(&s->xb, (size_t)cap);
     grow(&s->yb, (size_t)cap);
     grow(&s->gersh, (size_t)cap);
@@ -225,10 +207,7 @@ static void split_entering(struct sim *s)
         pt->m[i] *= 0.25;
         pt->vol[i] = pt->m[i] / pt->rho[i];
         for (int c = 1; c < 4; c++, k++) {
-#define CHILD(f) pt->f[k] = pt->f[i];
-            CHILD(u) CHILD(v) CHILD(rho) CHILD(m) CHILD(p) CHILD(vol) CHILD(eta) CHILD(gdot) CHILD(grx) CHILD(gry)
-            CHILD(sux) CHILD(suy) CHILD(lambda) CHILD(fu) CHILD(fv) CHILD(frho)
-#undef CHILD
+            particles_copy(pt, k, i);
             pt->x[k] = x + ox[c] * d;
             pt->y[k] = y + oy[c] * d;
             pt->id[k] = s->next_id++;

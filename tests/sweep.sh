@@ -308,10 +308,14 @@ kill)
     "$SWEEP" init "$STUDY" --results "$r" >/dev/null || exit 1
     RANDOM=${SWEEP_SEED:-4711}
     kills=0
+    # the longest delay: 0.5 s, or a quarter of a case's wall in the uninterrupted sweep
+    # where that is shorter (on an idle machine the study ended before the third kill)
+    dmax=$(cat "$W"/ref/test_tiny/*/timing.txt 2>/dev/null |
+        awk '$1 == "wall" { s += $2; n++ } END { w = n ? s / n / 4 : 0.5; printf "%.3f", w < 0.5 ? w : 0.5 }')
     for round in 1 2 3 4 5 6; do
-        # after 1 or 2 new checkpoints and a random 0 ... 0.5 s more
+        # after 1 or 2 new checkpoints and a random 0 ... dmax s more
         ncp=$((1 + RANDOM % 2))
-        delay=$(awk -v x=$RANDOM 'BEGIN { printf "%.2f", 0.5 * x / 32767 }')
+        delay=$(awk -v x=$RANDOM -v m="$dmax" 'BEGIN { printf "%.2f", m * x / 32767 }')
         start_driver "$r" "$r/driver.out" -j 2; pid=$DRIVER
         wait_checkpoints "$r" "$pid" "$ncp"
         sleep "$delay"

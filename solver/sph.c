@@ -445,7 +445,7 @@ PAIR_INLINE void rate_pair(const struct sim *s, struct rate_acc *a, const struct
     if (li >= 0) {
         a->zx += gwx;
         a->zy += gwy;
-        a->mixed |= s->lv.h[j] != s->lv.h[li];
+        a->mixed |= level_h(s, j) != level_h(s, li);
     }
     /* continuity: velocity divergence, and the shifting (ALE) terms */
     a->div += (uj - p->ui) * gwx + (vjv - p->vi) * gwy;
@@ -512,7 +512,8 @@ void sph_rates(struct sim *s, int viscous)
                 rate_pair(s, &a, &p, pc->j[e], pc->f[e], 0, 0, 0, -1);
         }
         if (li >= 0 && a.mixed && pt->lambda[i] >= par->fs_lambda_inner) {
-            /* levels, where the two lattices meet: the pressure term in the difference
+            /* levels, where h varies within the support (the lattices' junction, the
+             * graded band): the pressure term in the difference
              * form -sum (P_j - P_i) grad W V, which a constant pressure leaves at rest.
              * The sum form's error 2 P_i sum grad W V vanishes on one lattice by symmetry
              * but not at the junction of two, where the lattice sums' quadrature errors

@@ -34,6 +34,11 @@
  *               + sum_j [u_j (du_j . grad_i W_ij) + u_i (du_i . grad_i W_ij)] V_j
  *               - u_i sum_j (du_j - du_i) . grad_i W_ij V_j  + g
  *   dr_i/dt   = u_i + du_i
+ *   With a refinement zone (sim.h, "Resolution levels") W, F and the support 2h of
+ *   pair (i, j) are those of h_ij = (h_i + h_j)/2, the 2h of du* is 2 h_i, W(dx) is
+ *   taken at the pair's mean spacing and delta h cs at h_ij; a particle whose support
+ *   holds another h and whose lambda >= fs_lambda_inner takes the pressure term as
+ *   -(1/rho_i) L_i sum_j (P_j - P_i) grad_i W_ij V_j.
  *   [viscous]_i, eta_ij = 2 eta_i eta_j / (eta_i + eta_j), either (numerics.viscous_form)
  *     morris:    sum_j 2 eta_ij F_ij V_j (u_i - u_j)                     (Morris et al. 1997)
  *     monaghan:  sum_j 8 eta_ij [(u_i - u_j).(r_i - r_j)] / r_ij^2 grad_i W_ij V_j

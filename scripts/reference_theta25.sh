@@ -17,30 +17,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 reference_study fast_theta25 -j 1 --threads 2
 
-# the comparison: columns of table2.csv by name; the study's values in its units (cm into m)
-awk -F'\t' -v OFS='\t' '!/^#/ && $1 != "id" { print $1, $4, $5, $7, $9, $10, $11, $12 }' \
-    tests/data/paper_table2_theta25.tsv >"$tmp/study.tsv"
-awk -F, -v study="$tmp/study.tsv" '
-    BEGIN { while ((getline l < study) > 0) { split(l, a, "\t"); id = a[1]; S[id, "hmax"] = a[2]; S[id, "umax"] = a[3];
-            S[id, "hj"] = a[4]; S[id, "qp"] = a[5]; S[id, "qr"] = a[6]; S[id, "re"] = a[7]; S[id, "eb"] = a[8] } }
-    NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
-    function num(x) { return x != "" && x != "-" && x != "nan" }
-    function rel(sim, pub, tol,   d) { if (!num(sim) || !num(pub)) return "-"; d = 100 * (sim - pub) / pub;
-        return sprintf("%.4g (%+.0f %%%s)", sim, d, (d < 0 ? -d : d) <= tol ? "" : ", out") }
-    function pts(sim, pub, tol,   d) { if (!num(sim) || !num(pub)) return "-"; d = sim - pub;
-        return sprintf("%.1f (%+.1f%s)", sim, d, (d < 0 ? -d : d) <= tol ? "" : ", out") }
-    function hm(sim, pubcm) { return num(pubcm) ? rel(sim, pubcm / 100, 10) : "-" }
-    {
-        id = $c["run"]
-        qp = $c["qp_m2_s"]; pq = S[id, "qp"]
-        qtxt = num(pq) && pq > 0.01 ? rel(qp, pq, 20) : (num(qp) ? sprintf("%.4g (study %s)", qp, pq) : "-")
-        eb = $c["eb"]; pe = S[id, "eb"]
-        etxt = num(eb) && num(pe) ? sprintf("%.3f (%+.3f%s)", eb, eb - pe, (eb - pe < 0 ? pe - eb : eb - pe) <= 0.05 ? "" : ", out") : "-"
-        printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", id, hm($c["hmax_m"], S[id, "hmax"]),
-            rel($c["umax_m_s"], S[id, "umax"], 10), hm($c["hj_m"], S[id, "hj"]), qtxt,
-            num($c["qr_m2_s"]) ? sprintf("%.4g (study %s)", $c["qr_m2_s"], S[id, "qr"]) : "-",
-            pts($c["re_pct"], S[id, "re"], 5), etxt
-    }' "$REF/table2_fast_theta25.csv" >"$tmp/rows.md"
+study_comparison "$REF/table2_fast_theta25.csv" >"$tmp/rows.md"
 rev=$(git rev-parse --short HEAD 2>/dev/null || echo '?')
 {
     echo "# The theta = 25 deg rows at 2.5 mm (fast path) against the study"

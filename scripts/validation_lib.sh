@@ -45,20 +45,65 @@ reference_provenance() {
 
 # reference_study STUDY RUN_OPTIONS...: a study committed in docs/reference/ ($REF): run
 # it (unless VALIDATE_NO_RUN=1) with dfsph-sweep run RUN_OPTIONS, post-process it, copy
-# its table2.csv and .md to $REF/table2_STUDY.* and write $REF/STUDY.txt
-# (reference_provenance).
+# its table2.csv and .md to $REF/table2_NAME.* and write $REF/NAME.txt
+# (reference_provenance). NAME is REF_NAME, default STUDY. REF_PRESET: the preset of
+# init (default: the study's own); REF_IMPORT: studies whose done runs are adopted
+# first (dfsph-sweep import, those with a database in RESULTS); REF_UNCERTAINTY:
+# dfsph-post's --uncertainty (default none).
 reference_study() {
-    local study=$1 st=0
+    local study=$1 st=0 name=${REF_NAME:-$1} src
     shift
     if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
-        "$BIN/dfsph-sweep" init "$study" --results "$RESULTS"
+        "$BIN/dfsph-sweep" init "$study" ${REF_PRESET:+"$REF_PRESET"} --results "$RESULTS"
+        for src in ${REF_IMPORT:-}; do
+            [ -f "$RESULTS/$src.db" ] && "$BIN/dfsph-sweep" import "$study" "$src" --results "$RESULTS"
+        done
         "$BIN/dfsph-sweep" run "$study" --results "$RESULTS" "$@" || st=$?
         [ $st -eq 0 ] || { echo "$study: dfsph-sweep run ended with $st (75: interrupted, run again)"; exit $st; }
     fi
-    "$BIN/dfsph-post" "$RESULTS/$study.db" --uncertainty none --no-figures --tables "$RESULTS/$study"
-    cp "$RESULTS/$study/table2.csv" "$REF/table2_$study.csv"
-    cp "$RESULTS/$study/table2.md" "$REF/table2_$study.md"
-    reference_provenance "$study" "$REF/$study.txt" "dfsph-sweep run $*"
+    "$BIN/dfsph-post" "$RESULTS/$study.db" --uncertainty "${REF_UNCERTAINTY:-none}" --no-figures \
+        --tables "$RESULTS/$study"
+    cp "$RESULTS/$study/table2.csv" "$REF/table2_$name.csv"
+    cp "$RESULTS/$study/table2.md" "$REF/table2_$name.md"
+    reference_provenance "$study" "$REF/$name.txt" "dfsph-sweep run $*"
+}
+
+# study_comparison TABLE2_CSV: one markdown row per theta = 25 deg case of TABLE2_CSV
+# (dfsph-post's table2.csv, columns by name) with the study's row of
+# tests/data/paper_table2_theta25.tsv: each cell dfsph's value and its difference from
+# the study's, "out" beyond the tolerance issue 24 sets (h_max, u_max, Hj 10 %; Qp 20 %
+# where the study's Qp > 0.01 m^2/s; RE 5 points; EB 0.05). Cases the study has no row
+# for are left out.
+study_comparison() {
+    local study
+    study=$(mktemp)
+    # the study's values in its units (cm into m below)
+    awk -F'\t' -v OFS='\t' '!/^#/ && $1 != "id" { print $1, $4, $5, $7, $9, $10, $11, $12 }' \
+        tests/data/paper_table2_theta25.tsv >"$study"
+    awk -F, -v study="$study" '
+        BEGIN { while ((getline l < study) > 0) { split(l, a, "\t"); id = a[1]; S[id] = 1; S[id, "hmax"] = a[2];
+                S[id, "umax"] = a[3]; S[id, "hj"] = a[4]; S[id, "qp"] = a[5]; S[id, "qr"] = a[6];
+                S[id, "re"] = a[7]; S[id, "eb"] = a[8] } }
+        NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+        function num(x) { return x != "" && x != "-" && x != "nan" }
+        function rel(sim, pub, tol,   d) { if (!num(sim) || !num(pub)) return "-"; d = 100 * (sim - pub) / pub;
+            return sprintf("%.4g (%+.0f %%%s)", sim, d, (d < 0 ? -d : d) <= tol ? "" : ", out") }
+        function pts(sim, pub, tol,   d) { if (!num(sim) || !num(pub)) return "-"; d = sim - pub;
+            return sprintf("%.1f (%+.1f%s)", sim, d, (d < 0 ? -d : d) <= tol ? "" : ", out") }
+        function hm(sim, pubcm) { return num(pubcm) ? rel(sim, pubcm / 100, 10) : "-" }
+        !(($c["run"]) in S) { next }
+        {
+            id = $c["run"]
+            qp = $c["qp_m2_s"]; pq = S[id, "qp"]
+            qtxt = num(pq) && pq > 0.01 ? rel(qp, pq, 20) : (num(qp) ? sprintf("%.4g (study %s)", qp, pq) : "-")
+            eb = $c["eb"]; pe = S[id, "eb"]
+            etxt = num(eb) && num(pe) ? sprintf("%.3f (%+.3f%s)", eb, eb - pe, (eb - pe < 0 ? pe - eb : eb - pe) <= 0.05 ? "" : ", out") : "-"
+            printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", id, hm($c["hmax_m"], S[id, "hmax"]),
+                rel($c["umax_m_s"], S[id, "umax"], 10), hm($c["hj_m"], S[id, "hj"]), qtxt,
+                num($c["qr_m2_s"]) ? sprintf("%.4g (study %s)", $c["qr_m2_s"], S[id, "qr"]) : "-",
+                pts($c["re_pct"], S[id, "re"], 5), etxt
+        }' "$1"
+    rm -f "$study"
 }
 
 # Each script writes one section of the report between "<!-- NAME:begin" and

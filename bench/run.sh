@@ -44,7 +44,24 @@
 # equal the first's (h5diff): the policy changes how threads wait, not the bits.
 # The load average before each condition says how quiet "quiet" was.
 #
-# BENCH_TABLES ("scaling wait"): which tables to make (scaling: tables 1 and 2).
+# Table 4 (zone, ~2 minutes at the default): the cost of a refinement zone
+# (resolution.refine_*, issue 25 lever 1) where the flow fills it. I25-H2 with the
+# fast path (the paper preset's integrator: leapfrog_rkl2, viscous_merge, cfl 1) from
+# its state at BENCH_ZONE_T0 (0.7 s: the front has passed the dam, the zone is full of
+# debris), three ways for each coarse dx of BENCH_ZONE_DX ("0.01"; "0.01 0.005" adds
+# the 5 mm flume with a 2.5 mm zone, ~15 minutes more): uniform at dx, dx with the box
+# x = 1.50-1.80 m, y = -0.05-0.15 m at dx/2 (configs/studies/refine_theta25.cfg's
+# zone), uniform at dx/2. Each runs to T0 once (a checkpoint there), then
+# max(BENCH_STEPS, BENCH_PSTEPS / fluid) steps from it, 1 thread, the fastest of
+# BENCH_REPEAT. Columns: fluid and fine (level-1) particles at the end, steps,
+# us/pstep (wall per fluid particle-step), us/step, and the cost per step relative to
+# the uniform dx/2 run (what the zone saves against refining everywhere). The zone
+# keeps every particle on the fine level's time step (sim.h), so the steps from T0 to
+# the end are those of the dx/2 run, and the cost per step is the whole saving. Held
+# at rest, skipped: none (lever 2, deactivation, is not built: `make work-share`
+# measured <= 0.9 % of the particle-steps at rest).
+#
+# BENCH_TABLES ("scaling wait zone"): which tables to make (scaling: tables 1 and 2).
 set -eu
 cd "$(dirname "$0")/.."
 BIN=${BIN:-bin}
@@ -54,7 +71,9 @@ REPEAT=${BENCH_REPEAT:-3}
 DXS=${BENCH_DX:-0.005 0.0025 0.00215 0.00125}
 INTEGRATORS=${BENCH_INTEGRATORS:-rk4 rk4_rkl2 leapfrog_rkl2 leapfrog_merge}
 THREADS=${BENCH_THREADS:-1 2}
-TABLES=${BENCH_TABLES:-scaling wait}
+TABLES=${BENCH_TABLES:-scaling wait zone}
+ZONE_DX=${BENCH_ZONE_DX:-0.01}
+ZONE_T0=${BENCH_ZONE_T0:-0.7}
 OUT=$(mktemp -d /tmp/dfsph-bench.XXXXXX)
 LOADERS=()
 trap '[ ${#LOADERS[@]} -eq 0 ] || kill "${LOADERS[@]}" 2>/dev/null; rm -rf "$OUT"' EXIT
@@ -169,10 +188,54 @@ wait_table() {
     [ $ndiff -eq 0 ] || { echo "the wait policy changed the bits"; return 1; }
 }
 
+zone_table() {
+    local fast=(--set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_merge=true --set numerics.cfl=1.0
+                --set output.interval=0)
+    local box=(--set resolution.refine_x0=1.50 --set resolution.refine_x1=1.80
+               --set resolution.refine_y0=-0.05 --set resolution.refine_y1=0.15)
+    echo "refinement zone: I25-H2 from t = $ZONE_T0 s, fast path, 1 thread"
+    printf '%-14s %-8s %7s %7s %6s %7s %9s %9s %12s\n' config dx fluid fine steps wall_s us/pstep us/step step_vs_fine
+    for dx in $ZONE_DX; do
+        local half rows=() d name opt
+        half=$(awk -v d="$dx" 'BEGIN { printf "%.6g", d / 2 }')
+        for name in uniform zone uniform_half; do
+            opt=(--dx "$dx"); [ $name = uniform_half ] && opt=(--dx "$half"); [ $name = zone ] && opt+=("${box[@]}")
+            d="$OUT/zone-$name-$dx"
+            # the state at T0: the checkpoint its end writes
+            "$BIN/dfsph-solve" configs/flume.cfg --out "$d.t0" "${opt[@]}" "${fast[@]}" --until "$ZONE_T0" \
+                --set checkpoint.interval="$ZONE_T0" --threads 2 --quiet 2> >(grep -v 'numerics.wall_clamp put' >&2)
+            nf=$(awk '$1 == "fluid" { print $2 }' "$d.t0/timing.txt")
+            steps=$(( (PSTEPS + nf - 1) / nf )); [ "$steps" -lt "$STEPS" ] && steps=$STEPS
+            for r in $(seq "$REPEAT"); do
+                rm -rf "$d.$r"; mkdir -p "$d.$r"; cp "$d.t0"/checkpoint_*.h5 "$d.$r"/
+                "$BIN/dfsph-solve" configs/flume.cfg --out "$d.$r" "${opt[@]}" "${fast[@]}" --until 5 --resume --force \
+                    --steps "$steps" --threads 1 --quiet 2> >(grep -v 'numerics.wall_clamp put\|another configuration' >&2)
+                if [ ! -d "$d" ] || awk -v a="$(wall "$d.$r")" -v b="$(wall "$d")" 'BEGIN { exit !(a < b) }'; then
+                    rm -rf "$d"; mv "$d.$r" "$d"
+                else
+                    rm -rf "$d.$r"
+                fi
+            done
+            # timing.txt's steps count from the release; the checkpoint's name holds T0's step
+            step0=$(ls "$d.t0"/checkpoint_*.h5 | sed 's/.*checkpoint_0*\([0-9][0-9]*\)\.h5/\1/' | sort -n | tail -n1)
+            rows+=("$name $(awk -v s0="$step0" '{ v[$1] = $2 } END { printf "%d %d %d %.6f", v["fluid"], v["fluid_fine"], v["steps"] - s0, v["wall"] }' "$d/timing.txt")")
+        done
+        printf '%s\n' "${rows[@]}" | awk -v dx="$dx" '
+            { n[NR] = $1; f[NR] = $2; fi[NR] = $3; st[NR] = $4; w[NR] = $5 }
+            END { ref = w[3] / st[3]; for (i = 1; i <= NR; i++)
+                  printf "%-14s %-8s %7d %7d %6d %7.2f %9.3f %9.1f %11.2fx\n", n[i], dx, f[i], fi[i], st[i], w[i],
+                      1e6 * w[i] / (f[i] * st[i]), 1e6 * w[i] / st[i], (w[i] / st[i]) / ref }'
+    done
+    echo "(us/step: the whole scene's wall per step; step_vs_fine: against uniform dx/2, whose time step the zone"
+    echo " takes; held at rest and skipped: none, lever 2 not built. $(nproc) cores,"
+    echo " $(git describe --always --dirty 2>/dev/null || echo unknown), fastest of $REPEAT)"
+}
+
 for t in $TABLES; do
     case $t in
         scaling) scaling_tables ;;
         wait) wait_table ;;
-        *) echo "bench: unknown table $t (scaling, wait)" >&2; exit 2 ;;
+        zone) zone_table ;;
+        *) echo "bench: unknown table $t (scaling, wait, zone)" >&2; exit 2 ;;
     esac
 done

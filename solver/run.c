@@ -184,8 +184,13 @@ static void write_timing(const char *dir, const struct sim *s, double wall)
                        (long long)s->n_visc_evals, (long long)s->n_list_builds, omp_get_max_threads(), s->t, wall,
                        (long long)s->n_wall_clamps, (long long)s->n_pair_fills, (long long)s->n_pair_rows,
                        (long long)s->n_ghost_partial, (long long)s->n_ghost_rows);
-    if (s->par.refine && len > 0 && len < (int)sizeof buf) /* since this invocation started */
-        len += snprintf(buf + len, sizeof buf - (size_t)len, "splits %lld\n", (long long)s->n_split);
+    if (s->par.refine && len > 0 && len < (int)sizeof buf) { /* splits: since this invocation started */
+        int n_fine = 0; /* level 1 by its mass, as sim.h's levels derive it */
+        for (int i = s->pt.n_ghost; i < s->pt.n; i++)
+            n_fine += s->pt.m[i] < s->lv.m_split;
+        len += snprintf(buf + len, sizeof buf - (size_t)len, "splits %lld\nfluid_fine %d\n", (long long)s->n_split,
+                        n_fine);
+    }
     for (int i = 0; i < TIMER_COUNT && len > 0 && len < (int)sizeof buf; i++)
         len += snprintf(buf + len, sizeof buf - (size_t)len, "time_%s %.6f\n", names[i], s->timer[i]);
     if (len <= 0 || len >= (int)sizeof buf || file_write_atomic(path, buf, (size_t)len) != 0)

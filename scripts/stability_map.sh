@@ -124,8 +124,8 @@ fi
     echo "rest (the tank: largest speed > $(awk -v n=$REST 'BEGIN{print 100*n}') % of sqrt(g H)); else stable."
     echo "Time-step constants: cfl, c_visc_gershgorin and c_force scaled together. Sound speed"
     echo "relative to the scene's largest flow speed U (10 U is the full scheme). The flume runs"
-    echo "at the quick preset's dx = 1 cm except paper and paper_surf_zero (the paper preset's"
-    echo "2.5 mm). The runs that must be stable: the full scheme in the tank and the dam break,"
+    echo "at the quick preset's dx = 1 cm except paper, paper_rk4 and paper_surf_zero (the paper"
+    echo "preset's 2.5 mm; paper: its fast path, paper_rk4: the slow one). The runs that must be stable: the full scheme in the tank and the dam break,"
     echo "and the flume's paper run (the test program's setting). Regenerate: \`make stability-map\`."
     echo
     cat "$T/table"

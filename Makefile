@@ -118,7 +118,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 refine-theta25 sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper refine-theta25 sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -253,6 +253,11 @@ reference-theta25: all
 
 reference-theta15-35: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/reference_theta15_35.sh
+
+# issue 24: the test program's 21 cases at the paper preset and its Table 2 with bands
+# into docs/reference/ (the runs of make sweep, resumable; docs/reference/paper.txt: the cost)
+reference-paper: all
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/reference_paper.sh
 
 refine-theta25: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/refine_theta25.sh

@@ -15,8 +15,6 @@ set -euo pipefail
 . scripts/validation_lib.sh
 REF=${REF:-docs/reference}
 mkdir -p "$REF"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 unc=none
 if [ -f "$RESULTS/conv_flume.db" ] &&
    [ "$(sqlite3 "$RESULTS/conv_flume.db" "SELECT count(*) FROM sqlite_master WHERE name = 'gci'")" = 1 ]; then
@@ -27,21 +25,8 @@ fi
 REF_NAME=paper REF_PRESET=paper REF_IMPORT="fast_theta25 fast_theta15_35" REF_UNCERTAINTY=$unc \
     reference_study test_program -j 2 --threads 1
 
-study_comparison "$REF/table2_paper.csv" >"$tmp/rows.md"
-rev=$(git rev-parse --short HEAD 2>/dev/null || echo '?')
-{
-    echo "# The theta = 25 deg rows of the paper preset's Table 2 against the study"
-    echo
-    echo "Written by \`make reference-paper\` (scripts/reference_paper.sh) at $rev on $(date -u +%F)."
-    echo "dfsph: docs/reference/table2_paper.csv (configs/studies/test_program.cfg, preset paper: dx = 2.5 mm,"
-    echo "merged leapfrog at cfl 1); the study: tests/data/paper_table2_theta25.tsv."
-    echo "Each cell: dfsph's value (its difference from the study's; \"out\": beyond issue 24's tolerance:"
-    echo "h_max, u_max, Hj 10 %; Qp 20 % where the study's Qp > 0.01 m^2/s; RE 5 points; EB 0.05)."
-    echo "Qp of the free flow I25 is its Qpf. Lengths in m, discharges in m^2/s, RE in %."
-    echo "Bands: $unc. Why each metric outside lies there: docs/validation.md, \"The θ = 25° rows at the reference resolution\"."
-    echo
-    echo "| case | h_max (m) | u_max (m/s) | Hj (m) | Qp (m^2/s) | Qr (m^2/s) | RE (%) | EB |"
-    echo "|---|---:|---:|---:|---:|---:|---:|---:|"
-    cat "$tmp/rows.md"
-} >"$REF/paper_vs_study.md"
+study_comparison_md "$REF/table2_paper.csv" "$REF/paper_vs_study.md" reference-paper \
+    "the paper preset" \
+    "docs/reference/table2_paper.csv (configs/studies/test_program.cfg, preset paper: dx = 2.5 mm, merged leapfrog at cfl 1)" \
+    "Bands: $unc. Why each metric outside lies there: docs/validation.md, \"The θ = 25° rows at the reference resolution\"."
 cat "$REF/paper_vs_study.md" "$REF/paper.txt"

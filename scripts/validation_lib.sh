@@ -106,6 +106,29 @@ study_comparison() {
     rm -f "$study"
 }
 
+# study_comparison_md TABLE2_CSV OUT TARGET WHAT SOURCE [NOTE]: OUT, a markdown page of
+# study_comparison's rows under a title and the legend, written by `make TARGET`
+# (scripts/TARGET.sh with - as _); WHAT names dfsph's side in the title, SOURCE in the
+# legend; NOTE (optional) is one more line of the legend.
+study_comparison_md() {
+    local csv=$1 out=$2 target=$3 what=$4 source=$5 note=${6:-} rev
+    rev=$(git rev-parse --short HEAD 2>/dev/null || echo '?')
+    {
+        echo "# The theta = 25 deg rows at 2.5 mm ($what) against the study"
+        echo
+        echo "Written by \`make $target\` (scripts/${target//-/_}.sh) at $rev on $(date -u +%F)."
+        echo "dfsph: $source; the study: tests/data/paper_table2_theta25.tsv."
+        echo "Each cell: dfsph's value (its difference from the study's; \"out\": beyond issue 24's tolerance:"
+        echo "h_max, u_max, Hj 10 %; Qp 20 % where the study's Qp > 0.01 m^2/s; RE 5 points; EB 0.05)."
+        echo "Qp of the free flow I25 is its Qpf. Lengths in m, discharges in m^2/s, RE in %."
+        [ -z "$note" ] || echo "$note"
+        echo
+        echo "| case | h_max (m) | u_max (m/s) | Hj (m) | Qp (m^2/s) | Qr (m^2/s) | RE (%) | EB |"
+        echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+        study_comparison "$csv"
+    } >"$out"
+}
+
 # Each script writes one section of the report between "<!-- NAME:begin" and
 # "<!-- NAME:end -->" lines and leaves the other sections alone.
 #

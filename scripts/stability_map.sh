@@ -125,8 +125,9 @@ fi
     echo "Time-step constants: cfl, c_visc_gershgorin and c_force scaled together. Sound speed"
     echo "relative to the scene's largest flow speed U (10 U is the full scheme). The flume runs"
     echo "at the quick preset's dx = 1 cm except paper, paper_rk4 and paper_surf_zero (the paper"
-    echo "preset's 2.5 mm; paper: its fast path, paper_rk4: the slow one). The runs that must be stable: the full scheme in the tank and the dam break,"
-    echo "and the flume's paper run (the test program's setting). Regenerate: \`make stability-map\`."
+    echo "preset's 2.5 mm; paper: its fast path, paper_rk4: the slow one). The runs that must"
+    echo "be stable: the full scheme in the tank and the dam break, and the flume's paper run"
+    echo "(the test program's setting). Regenerate: \`make stability-map\`."
     echo
     cat "$T/table"
     echo

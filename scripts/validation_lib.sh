@@ -56,7 +56,9 @@ reference_study() {
     if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
         "$BIN/dfsph-sweep" init "$study" ${REF_PRESET:+"$REF_PRESET"} --results "$RESULTS"
         for src in ${REF_IMPORT:-}; do
-            [ -f "$RESULTS/$src.db" ] && "$BIN/dfsph-sweep" import "$study" "$src" --results "$RESULTS"
+            if [ -f "$RESULTS/$src.db" ]; then
+                "$BIN/dfsph-sweep" import "$study" "$src" --results "$RESULTS"
+            fi
         done
         "$BIN/dfsph-sweep" run "$study" --results "$RESULTS" "$@" || st=$?
         [ $st -eq 0 ] || { echo "$study: dfsph-sweep run ended with $st (75: interrupted, run again)"; exit $st; }

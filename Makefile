@@ -18,10 +18,15 @@
 #   make split-accuracy  the two split integrators at their time steps against RK4, I25-H2 at 5 mm (reports/validation/)
 #   make acc-ensemble    the merged leapfrog (RKL2, RKL1) and variants against RK4 with round-off members, I25-H2 at 5 mm (~95 min)
 #   make reference-theta25   the seven theta = 25 deg cases at 2.5 mm (fast path) against the study
+#                        (docs/reference/)
 #   make reference-theta15-35   the fourteen theta = 15 and 35 deg cases at 2.5 mm (fast path)
+#                        (docs/reference/)
+#   make reference-paper the 21 cases at the paper preset and their Table 2 (docs/reference/;
+#                        ~2.5 h on 2 cores: docs/reference/paper.txt)
+#   make reference-gci   I25, I25-H1, I25-H2 with a zone at the outlet at three levels (outlet at 5,
+#                        2.5, 1.25 mm): the outlet metrics' GCI (docs/reference/gci.csv)
 #   make refine-theta25  I25, I25-H0, I25-H2 at 1 cm and 5 mm, uniform and with a zone at half the
 #                        spacing around the dam (docs/reference/; ~45 min)
-#                        (docs/reference/; ~100 min)
 #   make work-share      the shares of I25-H2's debris at rest and near the outlet, 1 cm and 5 mm
 #                        (reports/validation/; ~4 min)
 #   make chart           speed against accuracy, flume and Bingham dam break (reports/validation/)
@@ -118,7 +123,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper refine-theta25 sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper reference-gci refine-theta25 sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -258,6 +263,9 @@ reference-theta15-35: all
 # into docs/reference/ (the runs of make sweep, resumable; docs/reference/paper.txt: the cost)
 reference-paper: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/reference_paper.sh
+
+reference-gci: all
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/reference_gci.sh
 
 refine-theta25: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/refine_theta25.sh

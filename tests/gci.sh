@@ -9,6 +9,9 @@
 #     band 1.25 |f1 - f0| / |f1| in the asymptotic range; p above 2 is capped (band
 #     wider than 1.25 x the true error); oscillatory and divergent sequences flagged
 #     with safety factor 3.
+#  3. scripts/gci_long.awk (docs/reference/gci.csv's long form) on a manufactured
+#     first-order sequence over 5, 2.5, 1.25 mm: each level's row, its label, and the
+#     closed-form GCI repeated on each row.
 set -u
 cd "$(dirname "$0")/.."
 fail=0
@@ -72,6 +75,26 @@ if [ "$(tr '\n' ' ' </tmp/gci.$$.o)" = "oscillatory 3 divergent 3 " ]; then
     echo "  oscillatory (1.00, 1.10, 1.05) and divergent (1.00, 1.10, 1.15) flagged, safety 3  ok"
 else
     echo "  oscillatory/divergent: got $(tr '\n' ' ' </tmp/gci.$$.o)  FAIL"; fail=1
+fi
+
+echo "gci_long.awk: gci.awk's rows in the long form of docs/reference/gci.csv"
+# a manufactured sequence over the zone spacings 5, 2.5, 1.25 mm: q = 0.03 - 2 dx (p = 1)
+for dx in 0.00125 0.0025 0.005; do
+    awk -v d="$dx" 'BEGIN { printf "I25-H2 %s Z%g-I25-H2 1 %.17g\n", d, 2000 * d, 0.03 - 2 * d }'
+done >/tmp/gci.$$.lin
+awk -v metrics="qp_m2_s" -f scripts/gci.awk /tmp/gci.$$.lin >/tmp/gci.$$.lcsv
+awk '{ l = $3; sub(/-.*/, "", l); printf "%s,%s,%s\n", $1, l, $2 }' /tmp/gci.$$.lin >/tmp/gci.$$.lev
+awk -f scripts/gci_long.awk /tmp/gci.$$.lev /tmp/gci.$$.lcsv >/tmp/gci.$$.long
+# GCI = 1.25 |f2 - f1| / |f1| / (r^p - 1) = 1.25 x 0.0025 / 0.0275 / 1 = 11.36 %
+want="case,metric,level,dx_m,value,order,gci_pct
+I25-H2,qp_m2_s,Z2.5,0.00125,0.0275,1,11.36
+I25-H2,qp_m2_s,Z5,0.0025,0.025,1,11.36
+I25-H2,qp_m2_s,Z10,0.005,0.02,1,11.36"
+if [ "$(cat /tmp/gci.$$.long)" = "$want" ]; then
+    echo "  three levels, labels, values, order 1 and the GCI repeated on each row  ok"
+else
+    echo "  long form: got"; sed 's/^/    /' /tmp/gci.$$.long; echo "  want"; printf '%s\n' "$want" | sed 's/^/    /'
+    echo "  FAIL"; fail=1
 fi
 rm -f /tmp/gci.$$.*
 [ $fail -eq 0 ] && echo "gci: passed" || echo "gci: FAILED"

@@ -23,6 +23,8 @@
 #                        (docs/reference/)
 #   make reference-paper the 21 cases at the paper preset and their Table 2 (docs/reference/;
 #                        ~2.5 h on 2 cores: docs/reference/paper.txt)
+#   make reference-sweep `make sweep` (the paper preset) timed end to end from a fresh clone of HEAD,
+#                        build included (docs/reference/sweep_paper.txt; ~2.5 h; resumes with SWEEP_DIR)
 #   make reference-gci   I25, I25-H1, I25-H2 with a zone at the outlet at three levels (outlet at 5,
 #                        2.5, 1.25 mm): the outlet metrics' GCI (docs/reference/gci.csv)
 #   make refine-theta25  I25, I25-H0, I25-H2 at 1 cm and 5 mm, uniform and with a zone at half the
@@ -123,7 +125,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper reference-gci refine-theta25 sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper reference-sweep reference-gci refine-theta25 sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -263,6 +265,10 @@ reference-theta15-35: all
 # into docs/reference/ (the runs of make sweep, resumable; docs/reference/paper.txt: the cost)
 reference-paper: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/reference_paper.sh
+
+# no `all`: the sweep builds in its own fresh clone
+reference-sweep:
+	./scripts/reference_sweep.sh
 
 reference-gci: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/reference_gci.sh

@@ -4,12 +4,18 @@
 #
 #   flume: the four resolutions of configs/studies/conv_flume.cfg (split integrator, cfl 1.5)
 #          and the variants of configs/studies/chart_flume.cfg at dx = 1 cm (RK4, cfl 1, h/dx
-#          1.5, gamma_c 1 and 0.01 1/s), and configs/studies/chart_leapfrog.cfg (the leapfrog
+#          1.5, gamma_c 1 and 0.01 1/s), configs/studies/chart_leapfrog.cfg (the leapfrog
 #          split integrator at cfl 1, 10 and 6.67 mm: plain, merged, merged with RKL1),
-#          all with the default scheme; error of Hj, Qp and RE relative to the finest
-#          run of conv_flume (I25-H2-dx4.4); the point's error is the largest of the
-#          three. (EB needs a free-flow run with the same settings: only the
-#          resolutions have one, so EB is listed, not charted.)
+#          the I25-H2 runs of configs/studies/refine_theta25.cfg (the fast path at 1 cm
+#          and 5 mm, uniform and with a refinement zone at half the spacing around the
+#          dam) and configs/studies/chart_paper.cfg (2.5 mm: the paper preset and
+#          paper_rk4), all with the default scheme; error of Hj, Qp and RE relative to
+#          the finest and most accurate run, chart_paper's I25-H2-paper_rk4 (2.5 mm,
+#          rk4_rkl2); the point's error is the largest of the three. (EB needs a
+#          free-flow run with the same settings: only some runs have one, so EB is
+#          listed, not charted.) chart_paper adopts test_program's and paper_theta25's
+#          runs where they are done (dfsph-sweep import: the same resolved
+#          configurations), else runs them (~15 and ~50 min, 1 thread each).
 #   dam break: the cases of configs/studies/val_dambreak_bingham.cfg; error = the largest
 #          |X(T) - X_ref(T)| over the snapshots, relative to X_ref at the end, against
 #          the finest run with the smallest cut-off (g0.001: H/dx = 20, gamma_c = 0.001).
@@ -28,7 +34,15 @@ cd "$(dirname "$0")/.."
 ./scripts/validate_flume.sh conv_flume >/dev/null
 run_study chart_flume 4   # 4: a variant that fails (a blow-up) is listed, not charted
 run_study chart_leapfrog 4
-for st in chart_flume chart_leapfrog; do
+run_study refine_theta25 4
+if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
+    "$BIN/dfsph-sweep" init configs/studies/chart_paper.cfg --results "$RESULTS"
+    for src in test_program paper_theta25; do   # the same runs, where they are done
+        [ -f "$RESULTS/$src.db" ] && "$BIN/dfsph-sweep" import chart_paper "$src" --results "$RESULTS"
+    done
+fi
+run_study chart_paper 4
+for st in chart_flume chart_leapfrog refine_theta25 chart_paper; do
     "$BIN/dfsph-post" "$RESULTS/$st.db" --no-figures --quiet --reports "$REPORT/$st" --tables "$RESULTS/$st" \
         --uncertainty none
 done
@@ -38,20 +52,30 @@ trap 'rm -rf "$T"' EXIT
 Q="SELECT pc.case_id, printf('%.1f', pc.wall_s), pc.dx_m, COALESCE(m.hj_m, 'nan'), COALESCE(m.qp_m2_s, 'nan'),
    COALESCE(m.re_pct, 'nan'), COALESCE(m.eb, 'nan') FROM post_cases pc JOIN metrics m ON m.case_id = pc.case_id
    WHERE pc.status = 'done'"
-# the reference: the finest finished I25-H2 of the convergence study
-REF=$(sqlite3 "$RESULTS/conv_flume.db" "SELECT case_id FROM post_cases WHERE case_id LIKE 'I25-H2-%' AND status = 'done'
-                                        ORDER BY dx_m LIMIT 1")
-sqlite3 -separator ' ' "$RESULTS/conv_flume.db" "$Q AND pc.case_id LIKE 'I25-H2-%'" |
-    awk '{ $1 = "split_cfl1.5_" $1; print }' >"$T/flume"
-sqlite3 -separator ' ' "$RESULTS/chart_flume.db" "$Q" | awk '{ $1 = "dx10_" $1; print }' >>"$T/flume"
-sqlite3 -separator ' ' "$RESULTS/chart_leapfrog.db" "$Q" | awk '{ $1 = "leapfrog_cfl1_" $1; print }' >>"$T/flume"
-grep -q "_$REF " "$T/flume" || { echo "chart: no finished $REF in $RESULTS/conv_flume.db"; exit 1; }
-awk -v ref="split_cfl1.5_$REF" '
+# the reference: the slow path at the reference resolution (chart_paper.cfg)
+REF=I25-H2-paper_rk4
+# flume_points STUDY PREFIX [WHERE]: "prefix+id wall dx Hj Qp RE EB threads" per done case
+# (threads: the run's timing.txt; walls of 2-thread runs are marked in the tables)
+flume_points() {
+    sqlite3 -separator ' ' "$RESULTS/$1.db" "$Q ${3:-}" | while read -r id rest; do
+        thr=$(awk '$1 == "threads" { print $2 }' "$RESULTS/$1/$id/timing.txt" 2>/dev/null)
+        echo "$2$id $rest ${thr:-1}"
+    done
+}
+{
+    flume_points conv_flume split_cfl1.5_ "AND pc.case_id LIKE 'I25-H2-%'"
+    flume_points chart_flume dx10_
+    flume_points chart_leapfrog leapfrog_cfl1_
+    flume_points refine_theta25 fast_cfl1_ "AND pc.case_id LIKE '%I25-H2'"
+    flume_points chart_paper ""
+} >"$T/flume"
+grep -q "^$REF " "$T/flume" || { echo "chart: no finished $REF in $RESULTS/chart_paper.db"; exit 1; }
+awk -v ref="$REF" '
     NR == FNR { if ($1 == ref) { h = $4; q = $5; r = $6; e = $7 } next }
     { eh = ($4 - h) / h; eq = ($5 - q) / q; er = ($6 - r) / r
       ee = ($7 == "nan" || e == "nan") ? "nan" : sprintf("%.4f", ($7 - e) / e)
       m = (eh < 0 ? -eh : eh); if ((eq < 0 ? -eq : eq) > m) m = (eq < 0 ? -eq : eq); if ((er < 0 ? -er : er) > m) m = (er < 0 ? -er : er)
-      printf "%s %s %.4f %.4f %.4f %s %.4f\n", $1, $2, eh, eq, er, ee, m }' "$T/flume" "$T/flume" >"$T/flume_err"
+      printf "%s %s %.4f %.4f %.4f %s %.4f %d\n", $1, $2, eh, eq, er, ee, m, $8 }' "$T/flume" "$T/flume" >"$T/flume_err"
 
 B=$RESULTS/val_dambreak_bingham.db
 BREF=g0.001
@@ -73,22 +97,23 @@ awk -v ref="$BREF" '
           d = x[id, i] - xr; if (d < 0) d = -d; if (d > e) e = d }
         printf "%s %s %.4f\n", id, W[id], e / (xe - x0) } }' "$T/bwall" "$T/fronts" >"$T/bingham_err"
 
-# the Pareto front of "name wall ... err" (err in the last column)
-pareto() { sort -k2,2g "$1" | awk '{ if (NR == 1 || $NF < best) { best = $NF; print $0, "yes" } else print $0, "no" }'; }
-pareto "$T/flume_err" >"$T/flume_p"
-pareto "$T/bingham_err" >"$T/bingham_p"
+# the Pareto front of "name wall ... err ..." (err in column COL)
+pareto() { sort -k2,2g "$1" | awk -v c="$2" '{ if (NR == 1 || $c < best) { best = $c; print $0, "yes" } else print $0, "no" }'; }
+pareto "$T/flume_err" 7 >"$T/flume_p"
+pareto "$T/bingham_err" 3 >"$T/bingham_p"
 
 sqlite3 "$RESULTS/chart_flume.db" "CREATE TABLE IF NOT EXISTS chart_points (scene TEXT NOT NULL, point TEXT NOT NULL,
     wall_s REAL, error REAL, pareto INTEGER NOT NULL, PRIMARY KEY (scene, point))"
 { echo "scene,point,wall_s,error,pareto"
-  awk '{ printf "flume,%s,%s,%s,%d\n", $1, $2, $7, $8 == "yes" }' "$T/flume_p"
+  awk '{ printf "flume,%s,%s,%s,%d\n", $1, $2, $7, $9 == "yes" }' "$T/flume_p"
   awk '{ printf "dambreak,%s,%s,%s,%d\n", $1, $2, $3, $4 == "yes" }' "$T/bingham_p"; } >"$T/points.csv"
 sqlite3 "$RESULTS/chart_flume.db" "DROP TABLE IF EXISTS temp.p" ".import --csv --schema temp $T/points.csv p" \
     "BEGIN; DELETE FROM chart_points; INSERT INTO chart_points SELECT scene, point, wall_s, error, pareto FROM temp.p; COMMIT;"
 
 # labels without "_" (gnuplot reads it as a subscript)
-awk '{ l = $1; gsub(/_/, " ", l); printf "%s %s \"%s\" %d\n", $2, 100 * $7, l, ($8 == "yes") }' "$T/flume_p" >"$REPORT/chart_flume.dat"
-awk '$8 == "yes" { print $2, 100 * $7 }' "$T/flume_p" >"$REPORT/chart_flume_front.dat"
+awk '{ l = $1; gsub(/_/, " ", l); if ($8 > 1) l = l " (" $8 " thr)"
+       printf "%s %s \"%s\" %d\n", $2, 100 * $7, l, ($9 == "yes") }' "$T/flume_p" >"$REPORT/chart_flume.dat"
+awk '$9 == "yes" { print $2, 100 * $7 }' "$T/flume_p" >"$REPORT/chart_flume_front.dat"
 awk '{ l = $1; gsub(/_/, " ", l); printf "%s %s \"%s\"\n", $2, 100 * $3, l }' "$T/bingham_p" >"$REPORT/chart_bingham.dat"
 awk '$4 == "yes" { print $2, 100 * $3 }' "$T/bingham_p" >"$REPORT/chart_bingham_front.dat"
 if command -v gnuplot >/dev/null; then
@@ -114,17 +139,18 @@ fi
     echo "<!-- chart:begin (scripts/chart.sh writes this section) -->"
     echo "## Speed against accuracy"
     echo
-    echo "Wall time of each run on this 2-core machine (one thread per run, other runs beside it:"
-    echo "walls are comparable within a study, roughly across) against its error relative to the"
-    echo "finest reference run (error 0 by definition, shown for its cost); points in the database"
+    echo "Wall time of each run on this 2-core machine (one thread per run where the threads column"
+    echo "says 1, other runs beside it: walls are comparable within a study, roughly across)"
+    echo "against its error relative to the reference run, the slow path at 2.5 mm (error 0 by"
+    echo "definition, shown for its cost); points in the database"
     echo "\`$RESULTS/chart_flume.db\`, table \`chart_points\`. Regenerate: \`make chart\`."
     echo
     echo "### Flume I25-H2 (reference $REF)"
     echo
-    echo "| run | wall s | Hj | Qp | RE | EB | largest of Hj, Qp, RE | Pareto |"
-    echo "|---|---:|---:|---:|---:|---:|---:|---|"
-    awk '{ printf "| %s | %s | %+.1f %% | %+.1f %% | %+.1f %% | %s | %.1f %% | %s |\n", $1, $2, 100 * $3, 100 * $4,
-           100 * $5, ($6 == "nan" ? "-" : sprintf("%+.1f %%", 100 * $6)), 100 * $7, $8 }' "$T/flume_p"
+    echo "| run | wall s | threads | Hj | Qp | RE | EB | largest of Hj, Qp, RE | Pareto |"
+    echo "|---|---:|---:|---:|---:|---:|---:|---:|---|"
+    awk '{ printf "| %s | %s | %d | %+.1f %% | %+.1f %% | %+.1f %% | %s | %.1f %% | %s |\n", $1, $2, $8, 100 * $3,
+           100 * $4, 100 * $5, ($6 == "nan" ? "-" : sprintf("%+.1f %%", 100 * $6)), 100 * $7, $9 }' "$T/flume_p"
     for st in chart_flume chart_leapfrog; do
         pre=dx10_; [ $st = chart_leapfrog ] && pre=leapfrog_cfl1_
         sqlite3 -separator ' ' "$RESULTS/$st.db" "SELECT id, printf('%.4g', sim_time), exit_code FROM cases
@@ -164,12 +190,16 @@ golden_pick "$T/values" >"$T/headlines" <<'EOF'
 # A point lost (a run that failed) or added changes the chart.
 flume.points abs 0
 bingham.points abs 0
-# Hj of a run against the 4.44 mm reference: both carry Hj's round-off scatter (1.3-2.2 %
-# a run at 5 mm, docs/performance.md), their difference ~sqrt(2) times: 6 points. These
-# errors are -0.9 ... +0.4 %; the 10 mm runs (Hj scatters by 8 % at 1 cm) are left out.
+# Hj of a run against the 2.5 mm slow-path reference: both carry Hj's round-off scatter
+# (1.3-2.2 % a run at 5 mm, docs/performance.md), their difference ~sqrt(2) times:
+# 6 points; the 10 mm runs (Hj scatters by 8 % at 1 cm) are left out. The paper
+# preset's Hj was +1.8 % of the slow path's when it became the preset (2026-12-24).
 flume.leapfrog_dx6.7.hj_err_pct abs 6
 flume.leapfrog_dx6.7-merge.hj_err_pct abs 6
 flume.leapfrog_dx6.7-merge-rkl1.hj_err_pct abs 6
+flume.I25-H2-paper.hj_err_pct abs 6
+flume.fast_cfl1_U-I25-H2.hj_err_pct abs 6
+flume.fast_cfl1_Z-I25-H2.hj_err_pct abs 6
 # The largest |X - X_ref| over the history, over X_ref's run-out (~9.5 H): the converged
 # cut-offs end within 0.4 % of each other, ~0.4 points of this error for each of the run
 # and the reference; the surface rule moved g0.1's and r10's by 2.5 and 2.4 points.

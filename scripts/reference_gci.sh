@@ -40,9 +40,12 @@ T=$(mktemp -d /tmp/dfsph-gci.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # gci.awk's input: "kind dx case wall v..." sorted by kind, then dx ascending; the kind
 # is the case without its level (I25-H2), dx the zone's spacing
+# (EB only against the free flow of its own level: dfsph-post falls back to another
+# level's when its own has not run, which is no member of the sequence)
 sqlite3 -separator ' ' "$RESULTS/$S.db" "SELECT substr(pc.case_id, instr(pc.case_id, '-') + 1), 0.5 * pc.dx_m,
-    pc.case_id, printf('%.1f', pc.wall_s), COALESCE(m.qp_m2_s, 'nan'), COALESCE(m.re_pct, 'nan'), COALESCE(m.eb, 'nan')
-    FROM post_cases pc JOIN metrics m ON m.case_id = pc.case_id
+    pc.case_id, printf('%.1f', pc.wall_s), COALESCE(m.qp_m2_s, 'nan'), COALESCE(m.re_pct, 'nan'),
+    CASE WHEN f.dx_m = pc.dx_m THEN COALESCE(m.eb, 'nan') ELSE 'nan' END
+    FROM post_cases pc JOIN metrics m ON m.case_id = pc.case_id LEFT JOIN post_cases f ON f.case_id = pc.free_ref
     WHERE pc.status = 'done' AND pc.kind = 'open' ORDER BY 1, 2" >"$T/cases"
 awk -v metrics="$METRICS" -f scripts/gci.awk "$T/cases" >"$T/gci"
 [ "$(wc -l <"$T/gci")" -gt 1 ] || { echo "$S: fewer than three finished levels of a case: no GCI"; exit 1; }

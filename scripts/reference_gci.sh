@@ -67,6 +67,13 @@ awk -f scripts/gci_long.awk "$T/levels" "$T/gci" >"$REF/gci.csv"
     echo "|---|---|---:|---:|---:|---|---:|---:|"
     awk -F, 'NR > 1 { printf "| %s | %s | %.4g | %.4g | %.4g | %s | %s | %s |\n", $2, $1, $8, $7, $6, $9,
                       ($10 == "" ? "-" : sprintf("%.2f", $10)), ($12 == "" ? "-" : sprintf("%.1f %%", 100 * $12)) }' "$T/gci"
+    # what has fewer than three levels with a value: its levels so far
+    awk -v metrics="$METRICS" 'BEGIN { nm = split(metrics, M, " ") }
+        { k = $1; if (!(k in seen)) { seen[k] = 1; ks[++nk] = k }
+          for (j = 1; j <= nm; j++) if ($(4 + j) != "nan") { n[k, j]++; v[k, j] = v[k, j] sprintf(" %s %.4g,", $3, $(4 + j)) } }
+        END { for (a = 1; a <= nk; a++) for (j = 1; j <= nm; j++) if (n[ks[a], j] < 3) {
+                  if (!hdr++) print "\nNot yet on three levels (the runs so far; `make reference-gci` resumes):\n"
+                  s = v[ks[a], j]; sub(/,$/, "", s); printf "- %s %s:%s\n", ks[a], M[j], (s == "" ? " none" : s) } }' "$T/cases"
 } >"$REF/gci.md"
 reference_provenance "$S" "$REF/gci.txt" "dfsph-sweep run -j 2 --threads 1"
 cat "$REF/gci.md"

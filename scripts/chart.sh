@@ -123,7 +123,7 @@ set logscale x
 set grid
 set xlabel "wall time on this machine, 1 thread (s)"
 set key top right
-set title "flume I25-H2 (reference: $REF)"
+set title "flume I25-H2 (reference: $REF)" noenhanced
 set ylabel "largest relative error of Hj, Qp, RE (%)"
 plot "$REPORT/chart_flume.dat" u 1:2 w p pt 7 ps 1.3 t "runs", "" u 1:2:3 w labels noenhanced offset 0,1 font ",8" notitle, \
      "$REPORT/chart_flume_front.dat" u 1:2 w l lw 2 lc rgb "red" t "Pareto front"

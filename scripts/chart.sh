@@ -38,7 +38,9 @@ run_study refine_theta25 4
 if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
     "$BIN/dfsph-sweep" init configs/studies/chart_paper.cfg --results "$RESULTS"
     for src in test_program paper_theta25; do   # the same runs, where they are done
-        [ -f "$RESULTS/$src.db" ] && "$BIN/dfsph-sweep" import chart_paper "$src" --results "$RESULTS"
+        if [ -f "$RESULTS/$src.db" ]; then
+            "$BIN/dfsph-sweep" import chart_paper "$src" --results "$RESULTS"
+        fi
     done
 fi
 run_study chart_paper 4
@@ -151,8 +153,8 @@ fi
     echo "|---|---:|---:|---:|---:|---:|---:|---:|---|"
     awk '{ printf "| %s | %s | %d | %+.1f %% | %+.1f %% | %+.1f %% | %s | %.1f %% | %s |\n", $1, $2, $8, 100 * $3,
            100 * $4, 100 * $5, ($6 == "nan" ? "-" : sprintf("%+.1f %%", 100 * $6)), 100 * $7, $9 }' "$T/flume_p"
-    for st in chart_flume chart_leapfrog; do
-        pre=dx10_; [ $st = chart_leapfrog ] && pre=leapfrog_cfl1_
+    for st in chart_flume chart_leapfrog refine_theta25 chart_paper; do
+        case $st in chart_flume) pre=dx10_ ;; chart_leapfrog) pre=leapfrog_cfl1_ ;; refine_theta25) pre=fast_cfl1_ ;; *) pre= ;; esac
         sqlite3 -separator ' ' "$RESULTS/$st.db" "SELECT id, printf('%.4g', sim_time), exit_code FROM cases
             WHERE status = 'failed' ORDER BY seq" | while read -r id t code; do
             echo

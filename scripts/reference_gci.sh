@@ -3,7 +3,7 @@
 # over three resolution levels of the outlet region (issue 25), from
 # configs/studies/gci_outlet.cfg: I25, I25-H1 and I25-H2 with the fast path and a
 # refinement zone at the outlet, the scene at dx = 1 cm, 5 mm, 2.5 mm and the zone at
-# half of it (5, 2.5, 1.25 mm). Resumable like every study; two runs at a time, 1 thread
+# half of it (5, 2.5, 1.25 mm). Resumable like every study; a run per core, 1 thread
 # each. Writes, for committing,
 #   docs/reference/gci.csv   one row per case, metric and level:
 #                            case, metric, level, dx_m, value, order, gci_pct
@@ -28,12 +28,7 @@ REF=${REF:-docs/reference}
 S=gci_outlet
 METRICS="qp_m2_s re_pct eb"
 mkdir -p "$REF"
-if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
-    "$BIN/dfsph-sweep" init "$S" --results "$RESULTS"
-    st=0
-    "$BIN/dfsph-sweep" run "$S" --results "$RESULTS" -j 2 --threads 1 || st=$?
-    [ $st -eq 0 ] || { echo "$S: dfsph-sweep run ended with $st (75: interrupted, run again)"; exit $st; }
-fi
+run_study "$S"   # a run per core, 1 thread each (dfsph-sweep run's defaults)
 "$BIN/dfsph-post" "$RESULTS/$S.db" --uncertainty none --no-figures --quiet --tables "$RESULTS/$S"
 
 T=$(mktemp -d /tmp/dfsph-gci.XXXXXX)
@@ -75,5 +70,5 @@ awk -f scripts/gci_long.awk "$T/levels" "$T/gci" >"$REF/gci.csv"
                   if (!hdr++) print "\nNot yet on three levels (the runs so far; `make reference-gci` resumes):\n"
                   s = v[ks[a], j]; sub(/,$/, "", s); printf "- %s %s:%s\n", ks[a], M[j], (s == "" ? " none" : s) } }' "$T/cases"
 } >"$REF/gci.md"
-reference_provenance "$S" "$REF/gci.txt" "dfsph-sweep run -j 2 --threads 1"
+reference_provenance "$S" "$REF/gci.txt" "dfsph-sweep run (a run per core, 1 thread each)"
 cat "$REF/gci.md"

@@ -17,6 +17,7 @@
 #   make validate-paper  the I25 cases with one departure from the study at a time, 10 and 6.67 mm (reports/validation/)
 #   make split-accuracy  the two split integrators at their time steps against RK4, I25-H2 at 5 mm (reports/validation/)
 #   make acc-ensemble    the merged leapfrog (RKL2, RKL1) and variants against RK4 with round-off members, I25-H2 at 5 mm (~95 min)
+#   make acc-every       the viscous sub-step every 2 and 4 steps against every step, the same way (~25 min)
 #   make reference-theta25   the seven theta = 25 deg cases at 2.5 mm (fast path) against the study
 #                        (docs/reference/)
 #   make reference-theta15-35   the fourteen theta = 15 and 35 deg cases at 2.5 mm (fast path)
@@ -125,7 +126,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper reference-sweep reference-gci refine-theta25 sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble acc-every chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper reference-sweep reference-gci refine-theta25 sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -294,6 +295,10 @@ split-accuracy: all
 
 acc-ensemble: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/acc_ensemble.sh
+
+# numerics.viscous_every 2 and 4 against every step, round-off members (issue 25)
+acc-every: all
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/acc_every.sh
 
 # the chart needs the runs of validate-dambreak and validate-flume (it runs them
 # first when they are missing: resumable) and its own variants (configs/studies/chart_flume.cfg)

@@ -19,39 +19,9 @@ run_study $S
     --uncertainty none
 T=$(mktemp -d /tmp/dfsph-ensemble.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-sqlite3 -separator ' ' "$RESULTS/$S.db" "SELECT m.case_id, m.hj_m, m.qp_m2_s, m.re_pct,
-    CASE WHEN m.eb IS NOT NULL AND substr(pc.free_ref, 1, instr(pc.free_ref, '_') - 1)
-         = substr(m.case_id, 1, instr(m.case_id, '_') - 1) || 'free' THEN m.eb ELSE 'nan' END,
-    COALESCE(pc.free_ref, '-')
-    FROM metrics m JOIN post_cases pc ON pc.case_id = m.case_id WHERE pc.status = 'done' AND m.hj_m IS NOT NULL
-    AND m.qp_m2_s IS NOT NULL AND m.re_pct IS NOT NULL ORDER BY pc.rowid" >"$T/cases"
+ensemble_cases "$RESULTS/$S.db" >"$T/cases"
 grep -q '^rk4_' "$T/cases" || { echo "acc_ensemble: no finished rk4 member in $RESULTS/$S.db"; exit 1; }
-awk '
-{ g = $1; sub(/_.*/, "", g); if (!(g in seen)) { seen[g] = 1; order[++ng] = g }
-  for (k = 1; k <= 4; k++) if ($(k + 1) != "nan") {
-      n[g, k]++; s[g, k] += $(k + 1); q[g, k] += $(k + 1) * $(k + 1) } }
-function mean(g, k) { return s[g, k] / n[g, k] }
-function sd(g, k,   v) { if (n[g, k] < 2) return 0; v = (q[g, k] - s[g, k] * s[g, k] / n[g, k]) / (n[g, k] - 1); return v > 0 ? sqrt(v) : 0 }
-END {
-    printf "| scheme | members | Hj (m) | Qp (m²/s) | RE (%%) | EB (members) | Hj vs RK4 | Qp vs RK4 | RE vs RK4 (points) | EB vs RK4 |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
-    for (i = 1; i <= ng; i++) {
-        g = order[i]
-        printf "| %s | %d |", g, n[g, 1]
-        for (k = 1; k <= 3; k++) printf " %.5g ± %.2g |", mean(g, k), sd(g, k)
-        if (n[g, 4] > 0) printf " %.4f ± %.2g (%d) |", mean(g, 4), sd(g, 4), n[g, 4]
-        else printf " - |"
-        if (g == "rk4") { printf " reference | | | |\n"; continue }
-        for (k = 1; k <= 4; k++) {
-            if (n[g, k] == 0 || n["rk4", k] == 0) { printf " - |"; continue }
-            d = mean(g, k) - mean("rk4", k)
-            se = sqrt(sd(g, k) ^ 2 / n[g, k] + sd("rk4", k) ^ 2 / n["rk4", k])
-            if (k != 3) printf " %+.2f ± %.2f %% |", 100 * d / mean("rk4", k), 100 * se / mean("rk4", k)
-            else printf " %+.3f ± %.3f |", d, se
-        }
-        printf "\n"
-    }
-}' "$T/cases" >"$T/table"
+ensemble_table rk4 RK4 <"$T/cases" >"$T/table"
 cat "$T/table"
 {
     echo "<!-- ensemble:begin (scripts/acc_ensemble.sh; do not edit) -->"

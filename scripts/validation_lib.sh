@@ -131,6 +131,51 @@ study_comparison_md() {
     } >"$out"
 }
 
+# ensemble_cases DB: the done members of an ensemble study (acc_ensemble, acc_every), one
+# line each: case, Hj, Qp, RE, EB ('nan' unless dfsph-post compared the member with a
+# free flow of its own scheme, label <scheme>free_*), the free flow used.
+ensemble_cases() {
+    sqlite3 -separator ' ' "$1" "SELECT m.case_id, m.hj_m, m.qp_m2_s, m.re_pct,
+        CASE WHEN m.eb IS NOT NULL AND substr(pc.free_ref, 1, instr(pc.free_ref, '_') - 1)
+             = substr(m.case_id, 1, instr(m.case_id, '_') - 1) || 'free' THEN m.eb ELSE 'nan' END,
+        COALESCE(pc.free_ref, '-')
+        FROM metrics m JOIN post_cases pc ON pc.case_id = m.case_id WHERE pc.status = 'done' AND m.hj_m IS NOT NULL
+        AND m.qp_m2_s IS NOT NULL AND m.re_pct IS NOT NULL ORDER BY pc.rowid"
+}
+
+# ensemble_table REF NAME < CASES: per scheme (the case label up to its first '_') the
+# members' mean of Hj, Qp, RE and EB ± their sample standard deviation, and the mean's
+# difference from scheme REF's (shown as NAME) with its standard error
+# sqrt(sd_a^2/n_a + sd_ref^2/n_ref), as a markdown table.
+ensemble_table() {
+    awk -v ref="$1" -v rname="$2" '
+{ g = $1; sub(/_.*/, "", g); if (!(g in seen)) { seen[g] = 1; order[++ng] = g }
+  for (k = 1; k <= 4; k++) if ($(k + 1) != "nan") {
+      n[g, k]++; s[g, k] += $(k + 1); q[g, k] += $(k + 1) * $(k + 1) } }
+function mean(g, k) { return s[g, k] / n[g, k] }
+function sd(g, k,   v) { if (n[g, k] < 2) return 0; v = (q[g, k] - s[g, k] * s[g, k] / n[g, k]) / (n[g, k] - 1); return v > 0 ? sqrt(v) : 0 }
+END {
+    printf "| scheme | members | Hj (m) | Qp (m²/s) | RE (%%) | EB (members) | Hj vs " rname " | Qp vs " rname " | RE vs " rname " (points) | EB vs " rname " |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    for (i = 1; i <= ng; i++) {
+        g = order[i]
+        printf "| %s | %d |", g, n[g, 1]
+        for (k = 1; k <= 3; k++) printf " %.5g ± %.2g |", mean(g, k), sd(g, k)
+        if (n[g, 4] > 0) printf " %.4f ± %.2g (%d) |", mean(g, 4), sd(g, 4), n[g, 4]
+        else printf " - |"
+        if (g == ref) { printf " reference | | | |\n"; continue }
+        for (k = 1; k <= 4; k++) {
+            if (n[g, k] == 0 || n[ref, k] == 0) { printf " - |"; continue }
+            d = mean(g, k) - mean(ref, k)
+            se = sqrt(sd(g, k) ^ 2 / n[g, k] + sd(ref, k) ^ 2 / n[ref, k])
+            if (k != 3) printf " %+.2f ± %.2f %% |", 100 * d / mean(ref, k), 100 * se / mean(ref, k)
+            else printf " %+.3f ± %.3f |", d, se
+        }
+        printf "\n"
+    }
+}'
+}
+
 # Each script writes one section of the report between "<!-- NAME:begin" and
 # "<!-- NAME:end -->" lines and leaves the other sections alone.
 #

@@ -336,10 +336,28 @@ static void prepare_frozen(struct sim *s)
  * that outputs never change the run; checkpoints save the owed velocities as they
  * are, with visc_pending, and a resumed run goes on in the same bits.
  */
+/*
+ * numerics.viscous_every = N (with the merge): the sub-step is done at the start of
+ * every N-th step only (s->step a multiple of N), over all it owes, the halves of N
+ * steps. The sequence V(N dt/2) [I(dt)]^N V(N dt/2) V(N dt/2) [I(dt)]^N ... is Strang
+ * splitting with a macro-step of N steps, its inviscid part N leapfrog steps, and
+ * the two halves merged as above; the stages of one sub-step over N dt are ~sqrt(N)
+ * those over dt, so the viscous work per step falls as N^-1/2. The splitting error
+ * grows as (N dt)^2: docs/performance.md measures what it does to the metrics. N = 1
+ * gives the bits of the merge alone (0 + dt/2 is exact). The owed time and the step
+ * count are in checkpoints, so a resumed run applies the sub-steps at the same steps.
+ */
 static void first_viscous_half(struct sim *s, double dt)
 {
     struct integ *w = s->integ;
+    const int every = s->par.viscous_merge ? s->par.viscous_every : 1;
+    /* the lists and ghost values the step needs, as a sub-step would leave them (on
+     * a resumed run's first step they are not there yet) */
     prepare_frozen(s);
+    if (every > 1 && s->step % every != 0) {
+        w->visc_pending += 0.5 * dt;
+        return;
+    }
     viscous_substep(s, w->visc_pending + 0.5 * dt);
     w->visc_pending = 0.0;
 }
@@ -348,7 +366,7 @@ static void last_viscous_half(struct sim *s, double dt)
 {
     if (s->par.viscous_merge) {
         struct integ *w = s->integ;
-        w->visc_pending = 0.5 * dt;
+        w->visc_pending += 0.5 * dt;
         return;
     }
     prepare_frozen(s);

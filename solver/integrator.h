@@ -34,6 +34,11 @@
  *         viscous_startup; docs/validation.md, Closed-form solutions) and a narrower
  *         time-step margin with the leapfrog (docs/performance.md, Time-step constants).
  *
+ *   numerics.viscous_every = N (with viscous_merge): the merged sub-step at every
+ *         N-th step only, over the time the N steps owe: Strang splitting with a
+ *         macro-step of N steps, ~N^-1/2 of the viscous work per step
+ *         (integrator.c, first_viscous_half; its cost and accuracy: docs/performance.md).
+ *
  *   numerics.viscous_sts (split integrators): the viscous sub-step by RKL2 (second
  *         order, the default) or RKL1 (first order, twice the reach per stage, ~0.7x
  *         the stages; Meyer, Balsara & Aslam 2014; integrator.c, viscous_substep).

@@ -308,6 +308,10 @@ int params_from_cfg(const struct cfg *c, struct params *p, struct cfg_error *err
     GET_REAL("numerics.mls_min_det", p->mls_min_det);
     GET_BOOL("numerics.wall_clamp", p->wall_clamp);
     GET_BOOL("numerics.viscous_merge", p->viscous_merge);
+    GET_INT("numerics.viscous_every", p->viscous_every);
+    if (p->viscous_every > 1 && !p->viscous_merge)
+        return cfg_fail(c, "numerics.viscous_every", err, "%d needs numerics.viscous_merge = true",
+                        p->viscous_every);
     if (get_string(c, "numerics.viscous_sts", &s, err))
         return -1;
     p->sts = strcmp(s, "rkl1") == 0 ? STS_RKL1 : STS_RKL2;

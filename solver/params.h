@@ -108,6 +108,7 @@ struct params {
     double mls_min_det;          /* MLS moment matrix determinant below which Shepard is used */
     int wall_clamp;              /* put fluid particles found inside a solid back (sim.h) */
     int viscous_merge;           /* split integrators: one viscous sub-step per step boundary (integrator.h) */
+    int viscous_every;           /* with viscous_merge: one viscous sub-step every N steps (integrator.h) */
     enum viscous_sts sts;        /* split integrators: super-time-stepping scheme of the viscous sub-step (integrator.h) */
     double skin_over_h;          /* neighbour-list skin / h */
     int sort_every;              /* reorder particles by cell every N steps */

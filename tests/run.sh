@@ -124,16 +124,21 @@ t_viscous_startup() {
     # numerics.viscous_merge wider again (one RKL2 sub-step over dt damps the stiff
     # modes of the wall layers less than two over dt/2), tighter with viscous_sts = rkl1
     # (the Legendre polynomial damps them more than RKL2's); dropping the owed
-    # half-step (the first half over dt/2 only) fails far outside every one. The
+    # half-step (the first half over dt/2 only) fails far outside every one. With
+    # numerics.viscous_every = 2 the splitting's macro-step is two steps: at cfl 0.5 it
+    # is cfl 1's step, and the error is the merge's at cfl 1 with room (0.039 against
+    # 0.031; at cfl 1 it is 0.082, the step here being 1/9 of the time tested). The
     # measured errors: docs/validation.md, "viscous_startup".
-    local rc=0 integ merge tol sts
+    local rc=0 integ merge tol sts every cfl
     for v in "rk4 false 0.005 rkl2" "rk4_rkl2 false 0.02 rkl2" "leapfrog_rkl2 false 0.02 rkl2" \
-             "leapfrog_rkl2 true 0.04 rkl2" "leapfrog_rkl2 false 0.02 rkl1" "leapfrog_rkl2 true 0.025 rkl1"; do
-        set -- $v; integ=$1; merge=$2; tol=$3; sts=$4
-        local d="$OUT/startup_${integ}_${merge}_$sts"
+             "leapfrog_rkl2 true 0.04 rkl2" "leapfrog_rkl2 false 0.02 rkl1" "leapfrog_rkl2 true 0.025 rkl1" \
+             "leapfrog_rkl2 true 0.045 rkl2 2 0.5"; do
+        set -- $v; integ=$1; merge=$2; tol=$3; sts=$4; every=${5:-1}; cfl=${6:-1.0}
+        local d="$OUT/startup_${integ}_${merge}_${sts}_${every}_$cfl"
         solve configs/poiseuille_newtonian.cfg --out "$d" --until 0.08 --set numerics.integrator=$integ \
-            --set numerics.viscous_merge=$merge --set numerics.viscous_sts=$sts || return 1
-        echo "  $integ, viscous_merge $merge, viscous_sts $sts:"
+            --set numerics.viscous_merge=$merge --set numerics.viscous_sts=$sts \
+            --set numerics.viscous_every=$every --set numerics.cfl=$cfl || return 1
+        echo "  $integ, viscous_merge $merge, viscous_sts $sts$([ "$every" = 1 ] || echo ", viscous_every $every, cfl $cfl"):"
         local out st
         out=$("$TESTBIN/check_poiseuille" "$d/final.h5" $tol --transient); st=$?
         echo "$out" | grep "L2 error"
@@ -415,6 +420,12 @@ t_restart_merge() {
         echo "  resumed at t = 0.1 s: snapshot or final.h5 differ  FAIL"; return 1
     fi
 }
+# and with numerics.viscous_every = 3: checkpoints fall inside a cycle of three steps,
+# with one to three steps' viscous time owed
+t_restart_every() {
+    RESTART_INTEGRATOR=leapfrog_rkl2 RESTART_SET="--set numerics.viscous_merge=true --set numerics.viscous_every=3" \
+        tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_every" kill
+}
 t_restart_term() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" term; }
 t_restart_damaged() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" damaged; }
 t_restart_config() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" config; }
@@ -573,7 +584,7 @@ t_restart_refine() {
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
 ALL=(kernel hb_slot outlet_head neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
-     poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_term restart_damaged restart_config restart_diskfull
+     poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_every restart_term restart_damaged restart_config restart_diskfull
      faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import slurm metrics post_errors post_study
      post_run post_uncertainty gci golden_check work_share refine restart_refine)
 

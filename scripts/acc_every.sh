@@ -21,10 +21,8 @@ ensemble_cases "$RESULTS/$S.db" >"$T/cases"
 grep -q '^merge_' "$T/cases" || { echo "acc_every: no finished merge member in $RESULTS/$S.db"; exit 1; }
 ensemble_table merge merge <"$T/cases" >"$T/table"
 # the cost of the dam runs (not the free flows), per scheme
-for d in "$RESULTS/$S"/*_s*; do
-    id=$(basename "$d")
-    case $id in *free_*) continue ;; esac
-    [ -f "$d/timing.txt" ] && awk -v id="$id" '{ v[$1] = $2 } END { print id, v["steps"], v["viscous_applications"], v["wall"] }' "$d/timing.txt"
+for id in $(sqlite3 "$RESULTS/$S.db" "SELECT id FROM cases WHERE status = 'done' AND id NOT LIKE '%free%' ORDER BY seq"); do
+    awk -v id="$id" '{ v[$1] = $2 } END { print id, v["steps"], v["viscous_applications"], v["wall"] }' "$RESULTS/$S/$id/timing.txt"
 done | awk '{ g = $1; sub(/_.*/, "", g); if (!(g in n)) order[++ng] = g
               n[g]++; st[g] += $2; va[g] += $3; w[g] += $4
               if (!(g in lo) || $4 < lo[g]) lo[g] = $4; if ($4 > hi[g]) hi[g] = $4 }
@@ -48,7 +46,7 @@ cat "$T/cost"
     echo
     cat "$T/table"
     echo
-    echo "Cost of the dam runs (means per member; walls from one machine, one run at a time):"
+    echo "Cost of the finished dam runs (means per member; walls from one machine, one run at a time):"
     echo
     cat "$T/cost"
     echo

@@ -8,14 +8,14 @@
 #          split integrator at cfl 1, 10 and 6.67 mm: plain, merged, merged with RKL1),
 #          the I25-H2 runs of configs/studies/refine_theta25.cfg (the fast path at 1 cm
 #          and 5 mm, uniform and with a refinement zone at half the spacing around the
-#          dam) and configs/studies/chart_paper.cfg (2.5 mm: the paper preset and
-#          paper_rk4), all with the default scheme; error of Hj, Qp and RE relative to
+#          dam) and configs/studies/chart_paper.cfg (2.5 mm: the paper preset, the same
+#          with numerics.viscous_every = 2, and paper_rk4), all with the default scheme; error of Hj, Qp and RE relative to
 #          the finest and most accurate run, chart_paper's I25-H2-paper_rk4 (2.5 mm,
 #          rk4_rkl2); the point's error is the largest of the three. (EB needs a
 #          free-flow run with the same settings: only some runs have one, so EB is
-#          listed, not charted.) chart_paper adopts test_program's and paper_theta25's
-#          runs where they are done (dfsph-sweep import: the same resolved
-#          configurations), else runs them (~15 and ~50 min, 1 thread each).
+#          listed, not charted.) chart_paper adopts test_program's, every_theta25's and
+#          paper_theta25's runs where they are done (dfsph-sweep import: the same
+#          resolved configurations), else runs them (~15, ~14 and ~50 min, 1 thread each).
 #   dam break: the cases of configs/studies/val_dambreak_bingham.cfg; error = the largest
 #          |X(T) - X_ref(T)| over the snapshots, relative to X_ref at the end, against
 #          the finest run with the smallest cut-off (g0.001: H/dx = 20, gamma_c = 0.001).
@@ -37,7 +37,7 @@ run_study chart_leapfrog 4
 run_study refine_theta25 4
 if [ "${VALIDATE_NO_RUN:-0}" != 1 ]; then
     "$BIN/dfsph-sweep" init configs/studies/chart_paper.cfg --results "$RESULTS"
-    for src in test_program paper_theta25; do   # the same runs, where they are done
+    for src in test_program every_theta25 paper_theta25; do   # the same runs, where they are done
         if [ -f "$RESULTS/$src.db" ]; then
             "$BIN/dfsph-sweep" import chart_paper "$src" --results "$RESULTS"
         fi

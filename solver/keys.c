@@ -96,9 +96,10 @@ const struct key_spec config_keys[] = {
      "split integrators: the last viscous half-step of a step and the first of the next as one RKL2 "
      "sub-step (~0.71x the stages; outputs see synchronised velocities; integrator.h). Narrows the "
      "leapfrog's time-step margin (docs/performance.md, change #13)"},
-    {"numerics.viscous_every", KEY_INT, "1", 1, 64, NULL, "steps", 0,
+    {"numerics.viscous_every", KEY_INT, NULL, 1, 64, NULL, "steps", OPT,
      "with numerics.viscous_merge: one viscous sub-step every N steps, over the N steps' time (Strang "
-     "splitting with a macro-step of N steps; s ~ sqrt(N dt) stages: ~N^-1/2 of the viscous work; integrator.h)"},
+     "splitting with a macro-step of N steps; s ~ sqrt(N dt) stages: ~N^-1/2 of the viscous work; integrator.h); "
+     "absent: every step (an optional key, so that the configurations of runs made before it stay the same text)"},
     {"numerics.viscous_sts", KEY_STRING, "\"rkl2\"", U, U, "rkl2|rkl1", "", 0,
      "split integrators: the viscous sub-step's super-time-stepping (integrator.h): rkl2 (second order) or "
      "rkl1 (first order, twice rkl2's reach per stage: ~0.7x the stages)"},

@@ -308,7 +308,8 @@ int params_from_cfg(const struct cfg *c, struct params *p, struct cfg_error *err
     GET_REAL("numerics.mls_min_det", p->mls_min_det);
     GET_BOOL("numerics.wall_clamp", p->wall_clamp);
     GET_BOOL("numerics.viscous_merge", p->viscous_merge);
-    GET_INT("numerics.viscous_every", p->viscous_every);
+    if (cfg_int(c, "numerics.viscous_every", &p->viscous_every))
+        p->viscous_every = 1;
     if (p->viscous_every > 1 && !p->viscous_merge)
         return cfg_fail(c, "numerics.viscous_every", err, "%d needs numerics.viscous_merge = true",
                         p->viscous_every);

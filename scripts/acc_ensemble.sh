@@ -15,12 +15,9 @@ cd "$(dirname "$0")/.."
 . scripts/validation_lib.sh
 S=acc_ensemble
 run_study $S
-"$BIN/dfsph-post" "$RESULTS/$S.db" --no-figures --quiet --reports "$REPORT/$S" --tables "$RESULTS/$S" \
-    --uncertainty none
 T=$(mktemp -d /tmp/dfsph-ensemble.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-ensemble_cases "$RESULTS/$S.db" >"$T/cases"
-grep -q '^rk4_' "$T/cases" || { echo "acc_ensemble: no finished rk4 member in $RESULTS/$S.db"; exit 1; }
+ensemble_cases $S rk4 >"$T/cases"
 ensemble_table rk4 RK4 <"$T/cases" >"$T/table"
 cat "$T/table"
 {

@@ -13,12 +13,9 @@ cd "$(dirname "$0")/.."
 . scripts/validation_lib.sh
 S=acc_every
 run_study $S
-"$BIN/dfsph-post" "$RESULTS/$S.db" --no-figures --quiet --reports "$REPORT/$S" --tables "$RESULTS/$S" \
-    --uncertainty none
 T=$(mktemp -d /tmp/dfsph-every.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-ensemble_cases "$RESULTS/$S.db" >"$T/cases"
-grep -q '^merge_' "$T/cases" || { echo "acc_every: no finished merge member in $RESULTS/$S.db"; exit 1; }
+ensemble_cases $S merge >"$T/cases"
 ensemble_table merge merge <"$T/cases" >"$T/table"
 # the cost of the dam runs (not the free flows), per scheme
 for id in $(sqlite3 "$RESULTS/$S.db" "SELECT id FROM cases WHERE status = 'done' AND id NOT LIKE '%free%' ORDER BY seq"); do

@@ -131,16 +131,22 @@ study_comparison_md() {
     } >"$out"
 }
 
-# ensemble_cases DB: the done members of an ensemble study (acc_ensemble, acc_every), one
-# line each: case, Hj, Qp, RE, EB ('nan' unless dfsph-post compared the member with a
-# free flow of its own scheme, label <scheme>free_*), the free flow used.
+# ensemble_cases STUDY REF: an ensemble study (acc_ensemble, acc_every) post-processed
+# (dfsph-post) and its done members, one line each: case, Hj, Qp, RE, EB ('nan' unless
+# dfsph-post compared the member with a free flow of its own scheme, label
+# <scheme>free_*), the free flow used. Exits unless scheme REF has a done member.
 ensemble_cases() {
-    sqlite3 -separator ' ' "$1" "SELECT m.case_id, m.hj_m, m.qp_m2_s, m.re_pct,
+    local db=$RESULTS/$1.db out
+    "$BIN/dfsph-post" "$db" --no-figures --quiet --reports "$REPORT/$1" --tables "$RESULTS/$1" \
+        --uncertainty none
+    out=$(sqlite3 -separator ' ' "$db" "SELECT m.case_id, m.hj_m, m.qp_m2_s, m.re_pct,
         CASE WHEN m.eb IS NOT NULL AND substr(pc.free_ref, 1, instr(pc.free_ref, '_') - 1)
              = substr(m.case_id, 1, instr(m.case_id, '_') - 1) || 'free' THEN m.eb ELSE 'nan' END,
         COALESCE(pc.free_ref, '-')
         FROM metrics m JOIN post_cases pc ON pc.case_id = m.case_id WHERE pc.status = 'done' AND m.hj_m IS NOT NULL
-        AND m.qp_m2_s IS NOT NULL AND m.re_pct IS NOT NULL ORDER BY pc.rowid"
+        AND m.qp_m2_s IS NOT NULL AND m.re_pct IS NOT NULL ORDER BY pc.rowid")
+    grep -q "^$2_" <<<"$out" || { echo "$1: no finished $2 member in $db" >&2; exit 1; }
+    echo "$out"
 }
 
 # ensemble_table REF NAME < CASES: per scheme (the case label up to its first '_') the

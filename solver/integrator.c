@@ -350,7 +350,7 @@ static void prepare_frozen(struct sim *s)
 static void first_viscous_half(struct sim *s, double dt)
 {
     struct integ *w = s->integ;
-    const int every = s->par.viscous_merge ? s->par.viscous_every : 1;
+    const int every = s->par.viscous_every; /* > 1 only with the merge (params.c) */
     /* the lists and ghost values the step needs, as a sub-step would leave them (on
      * a resumed run's first step they are not there yet) */
     prepare_frozen(s);

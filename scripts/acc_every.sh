@@ -49,9 +49,7 @@ cat "$T/cost"
     echo
     echo "Members:"
     echo
-    awk '{ printf "- %s: Hj %.5f m, Qp %.6f m²/s, RE %.3f %%", $1, $2, $3, $4
-           if ($5 != "nan") printf ", EB %.4f (free flow %s)", $5, $6
-           printf "\n" }' "$T/cases"
+    ensemble_members <"$T/cases"
     echo "<!-- every:end -->"
 } >"$T/section"
 report_section every "$T/section" "$REPORT/report.md"

@@ -149,6 +149,13 @@ ensemble_cases() {
     echo "$out"
 }
 
+# ensemble_members < CASES: one markdown list line per member of ensemble_cases' output.
+ensemble_members() {
+    awk '{ printf "- %s: Hj %.5f m, Qp %.6f m²/s, RE %.3f %%", $1, $2, $3, $4
+           if ($5 != "nan") printf ", EB %.4f (free flow %s)", $5, $6
+           printf "\n" }'
+}
+
 # ensemble_table REF NAME < CASES: per scheme (the case label up to its first '_') the
 # members' mean of Hj, Qp, RE and EB ± their sample standard deviation, and the mean's
 # difference from scheme REF's (shown as NAME) with its standard error

@@ -539,9 +539,12 @@ static void diff_keys(const char *a, const char *b, char *out, size_t n)
     }
 }
 
+/* physics NULL: any configuration and any ghosts (a stem, stem.h: the fluid goes after
+ * this scene's own ghosts) */
 static int load_file(const char *path, struct sim *s, struct monitor *m, struct run_outputs *o, const char *physics,
                      int force, int *mismatch, char *msg, size_t n)
 {
+    const int any_ghosts = physics == NULL;
     *mismatch = 0;
     if (checkpoint_check_file(path, msg, n) != 0)
         return -1;
@@ -555,7 +558,7 @@ static int load_file(const char *path, struct sim *s, struct monitor *m, struct 
         snprintf(msg, n, "no configuration stored");
         rc = -1;
     }
-    if (rc == 0 && strcmp(phys, physics) != 0 && !force) {
+    if (rc == 0 && !any_ghosts && strcmp(phys, physics) != 0 && !force) {
         char keys[300], added[300];
         diff_keys(phys, physics, keys, sizeof keys);
         diff_keys(physics, phys, added, sizeof added);
@@ -568,7 +571,7 @@ static int load_file(const char *path, struct sim *s, struct monitor *m, struct 
     if (rc == 0 && s->par.refine && sc.n_ghost == s->pt.n_ghost && sc.n_fluid <= 50000000LL &&
         sc.n_ghost + sc.n_fluid > s->pt.cap)
         sim_reserve(s, (int)(sc.n_ghost + sc.n_fluid));
-    if (rc == 0 && (sc.n_ghost != s->pt.n_ghost || sc.n_ghost + sc.n_fluid > s->pt.cap)) {
+    if (rc == 0 && ((sc.n_ghost != s->pt.n_ghost && !any_ghosts) || s->pt.n_ghost + sc.n_fluid > s->pt.cap)) {
         snprintf(msg, n, "its particle counts (%lld fluid, %lld ghost) do not fit this scene (%d ghost)", sc.n_fluid,
                  sc.n_ghost, s->pt.n_ghost);
         *mismatch = 1;
@@ -648,6 +651,12 @@ static int load_file(const char *path, struct sim *s, struct monitor *m, struct 
     free(phys);
     H5Fclose(f);
     return rc;
+}
+
+enum checkpoint_result checkpoint_load_any(const char *dir, struct sim *s, struct monitor *m, struct run_outputs *o,
+                                           char *msg, size_t n)
+{
+    return checkpoint_resume(dir, s, m, o, NULL, 1, msg, n);
 }
 
 enum checkpoint_result checkpoint_resume(const char *dir, struct sim *s, struct monitor *m, struct run_outputs *o,

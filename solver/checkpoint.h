@@ -66,6 +66,11 @@ enum checkpoint_result { CKPT_LOADED, CKPT_NONE, CKPT_MISMATCH };
 enum checkpoint_result checkpoint_resume(const char *dir, struct sim *s, struct monitor *m, struct run_outputs *o,
                                          const char *physics, int force, char *msg, size_t n);
 
+/* The newest valid checkpoint of dir, of whatever configuration and ghosts: its fluid
+ * goes after the ghosts of s (a stem, stem.h). */
+enum checkpoint_result checkpoint_load_any(const char *dir, struct sim *s, struct monitor *m, struct run_outputs *o,
+                                           char *msg, size_t n);
+
 /* Validate one checkpoint file without loading it (tests, tools). 0 if valid. */
 int checkpoint_check_file(const char *path, char *msg, size_t n);
 

@@ -334,8 +334,9 @@ hid_t io_mem_file(void)
 
 static int commit_image(hid_t f, const char *path, const char *site, int sealed);
 
-static uint64_t fnv1a64(const unsigned char *b, size_t n)
+uint64_t io_fnv1a64(const void *p, size_t n)
 {
+    const unsigned char *b = p;
     uint64_t h = 14695981039346656037ULL;
     for (size_t i = 0; i < n; i++) {
         h ^= b[i];
@@ -362,7 +363,7 @@ void io_seal_append(unsigned char *buf, size_t len)
 {
     memcpy(buf + len, IO_SEAL_MAGIC, 8);
     put_le64(buf + len + 8, (uint64_t)len);
-    put_le64(buf + len + 16, fnv1a64(buf, len));
+    put_le64(buf + len + 16, io_fnv1a64(buf, len));
 }
 
 long long io_seal_check(const unsigned char *buf, size_t len, char *msg, size_t n)
@@ -376,7 +377,7 @@ long long io_seal_check(const unsigned char *buf, size_t len, char *msg, size_t 
         snprintf(msg, n, "its length differs from the one recorded in its trailer (truncated or damaged)");
         return -1;
     }
-    if (get_le64(buf + img + 16) != fnv1a64(buf, img)) {
+    if (get_le64(buf + img + 16) != io_fnv1a64(buf, img)) {
         snprintf(msg, n, "file checksum mismatch (damaged)");
         return -1;
     }

@@ -26,6 +26,7 @@
 
 #include "fileutil.h"
 #include <stddef.h>
+#include <stdint.h>
 
 #include "version.h"
 
@@ -77,6 +78,8 @@ int io_commit_file(hid_t f, const char *path, const char *site);
 #define IO_SEAL_SIZE 24
 /* io_commit_file, with the trailer appended to the image. */
 int io_commit_file_sealed(hid_t f, const char *path, const char *site);
+/* FNV-1a 64 of n bytes (the trailer's checksum; the stem key's name, stem.h). */
+uint64_t io_fnv1a64(const void *p, size_t n);
 /* Verify the trailer of a sealed file in memory: the length of its HDF5 image, or
  * -1 with msg (no trailer, wrong length, checksum mismatch). */
 long long io_seal_check(const unsigned char *buf, size_t len, char *msg, size_t n);

@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <errno.h>
+#include <math.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -30,6 +31,10 @@ static const char usage[] =
     "  --checkpoint-every S  also checkpoint every S seconds of wall-clock time\n"
     "  --max-wall S          checkpoint and stop (exit 75) after S seconds of wall-clock time\n"
     "  --steps N             stop after N steps of this invocation, no final.h5 (benchmarks)\n"
+    "  --stem-dir DIR --stem-box X0,X1,Y0,Y1\n"
+    "                        share the approach flow with runs that differ only in the\n"
+    "                        solids inside the box (m): start from their stem in DIR if\n"
+    "                        there is one, else publish this run's (solver/stem.h)\n"
     "  --progress | --log    progress line on the terminal, or plain log lines\n"
     "  --quiet               no progress output\n"
     "  --print-config        check the scene and overrides, print the resolved configuration\n"
@@ -110,6 +115,8 @@ enum {
     OPT_CHECKPOINT_EVERY,
     OPT_MAX_WALL,
     OPT_STEPS,
+    OPT_STEM_DIR,
+    OPT_STEM_BOX,
     OPT_RESUME,
     OPT_FORCE,
     OPT_PRINT_CONFIG,
@@ -117,6 +124,20 @@ enum {
     OPT_PROGRESS,
     OPT_LOG,
 };
+
+/* "x0,x1,y0,y1": four finite numbers, x0 < x1, y0 < y1 */
+static int parse_box(const char *s, double b[4])
+{
+    const char *p = s;
+    for (int k = 0; k < 4; k++) {
+        char *end;
+        b[k] = strtod(p, &end);
+        if (end == p || !isfinite(b[k]) || *end != (k < 3 ? ',' : '\0'))
+            return 0;
+        p = end + 1;
+    }
+    return b[0] < b[1] && b[2] < b[3];
+}
 
 static const struct option longopts[] = {
     {"help", no_argument, NULL, 'h'},
@@ -130,6 +151,8 @@ static const struct option longopts[] = {
     {"checkpoint-every", required_argument, NULL, OPT_CHECKPOINT_EVERY},
     {"max-wall", required_argument, NULL, OPT_MAX_WALL},
     {"steps", required_argument, NULL, OPT_STEPS},
+    {"stem-dir", required_argument, NULL, OPT_STEM_DIR},
+    {"stem-box", required_argument, NULL, OPT_STEM_BOX},
     {"resume", no_argument, NULL, OPT_RESUME},
     {"force", no_argument, NULL, OPT_FORCE},
     {"print-config", no_argument, NULL, OPT_PRINT_CONFIG},
@@ -154,7 +177,7 @@ int main(int argc, char **argv)
     if (!sets || !owned)
         return EXIT_RUNTIME;
     o.sets = sets;
-    int rc = -1;
+    int rc = -1, have_box = 0;
     struct cli c;
     cli_init(&c, argc, argv, "h", longopts);
     for (int r; rc < 0 && (r = cli_next(&c)) != CLI_END;) {
@@ -215,6 +238,15 @@ int main(int argc, char **argv)
             else
                 o.max_steps = (long)v;
             break;
+        case OPT_STEM_DIR:
+            o.stem_dir = c.arg;
+            break;
+        case OPT_STEM_BOX:
+            if (!parse_box(c.arg, o.stem_box))
+                rc = bad_usage("--stem-box needs X0,X1,Y0,Y1 in m with X0 < X1 and Y0 < Y1", c.arg);
+            else
+                have_box = 1;
+            break;
         case OPT_RESUME:
             o.resume = 1;
             break;
@@ -245,6 +277,8 @@ int main(int argc, char **argv)
         }
     }
     o.force_config = o.resume && o.force;
+    if (rc < 0 && !o.stem_dir != !have_box)
+        rc = bad_usage("--stem-dir and --stem-box go together", NULL);
     if (rc < 0) {
         if (!o.scene)
             rc = bad_usage("no SCENE given", NULL);

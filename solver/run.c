@@ -20,13 +20,14 @@
 #include "params.h"
 #include "run.h"
 #include "sim.h"
+#include "stem.h"
 #include "timestep.h"
 
 /* Files a run writes into its directory (what --force may remove). */
 static int is_run_file(const char *name)
 {
     static const char *const exact[] = {"final.h5", "snapshots.xmf", "config.resolved.cfg", "blowup.txt",
-                                        "monitors.h5", "run.log", "status", "timing.txt"};
+                                        "monitors.h5", "run.log", "status", "timing.txt", "stem"};
     for (size_t i = 0; i < sizeof exact / sizeof exact[0]; i++)
         if (strcmp(name, exact[i]) == 0)
             return 1;
@@ -254,6 +255,10 @@ struct run {
     struct progress pr;
     char *config, *physics;
     double ckpt_wall_interval, last_ckpt_wall, t_start_wall;
+    char *stem_key;       /* --stem-dir: this run's stem key (stem.h) */
+    int stem_open;        /* 1: this run may still publish its stem */
+    int branched;         /* the state came from a stem */
+    char stem_from[1400]; /* which, for DIR/stem */
 };
 
 /* the answer of a step of run_main when the run goes on (an exit status otherwise) */
@@ -455,6 +460,66 @@ static int resume_from_checkpoint(struct run *r)
     return init_state(r);
 }
 
+/*
+ * --stem-dir (stem.h): a run with no checkpoint of its own starts from the stem of its
+ * key if there is one; a run that still follows it (from t = 0, or resumed before the
+ * stem) may publish it.
+ */
+static int stem_start(struct run *r)
+{
+    const struct run_opts *o = r->o;
+    struct sim *s = r->s;
+    char msg[1400];
+    if (r->par->refine) {
+        fprintf(stderr, "dfsph-solve: warning: --stem-dir is not used with a refinement zone\n");
+        return RUN_GO_ON;
+    }
+    r->stem_key = stem_key(r->physics, o->stem_box, r->par);
+    if (!r->stem_key)
+        return EXIT_RUNTIME;
+    if (!r->resumed) {
+        int b = stem_branch(o->stem_dir, r->stem_key, o->stem_box, r->par, s, &r->mon, &r->out, msg, sizeof msg);
+        if (b == 1) {
+            r->branched = 1;
+            snprintf(r->stem_from, sizeof r->stem_from, "%s", msg);
+            fprintf(stderr, "dfsph-solve: starting from the stem %s\n", msg);
+            return RUN_GO_ON;
+        }
+        if (b < 0) { /* the state may be half loaded: build it again */
+            fprintf(stderr, "dfsph-solve: warning: %s; starting from t = 0\n", msg);
+            monitor_free(&r->mon);
+            run_outputs_free(&r->out);
+            sim_free(s);
+            r->sim_up = r->mon_up = 0;
+            int rc = init_state(r);
+            if (rc != RUN_GO_ON)
+                return rc;
+        }
+    }
+    r->stem_open = s->t < r->par->settle_after && stem_clearance(s, o->stem_box) >= stem_r_publish(r->par);
+    return RUN_GO_ON;
+}
+
+/* After a step of a run that may publish its stem: publish at the first step that
+ * ends nearer the box than r_pub (stem.h). A failure to publish is not the run's. */
+static void stem_after_step(struct run *r)
+{
+    const struct sim *s = r->s;
+    if (stem_clearance(s, r->o->stem_box) >= stem_r_publish(r->par))
+        return;
+    r->stem_open = 0;
+    if (!(s->t < r->par->settle_after))
+        return;
+    char msg[1400];
+    double t0 = wall_time();
+    if (stem_publish(r->o->stem_dir, r->stem_key, s, &r->mon, &r->out, r->config, r->physics, msg, sizeof msg))
+        fprintf(stderr, "\ndfsph-solve: warning: the stem is not published: %s\n", msg);
+    else if (!r->o->quiet)
+        fprintf(stderr, "\ndfsph-solve: the stem of this run is in %s (t = %.6g s, step %lld)\n", r->o->stem_dir, s->t,
+                (long long)s->step);
+    r->s->timer[TIMER_IO] += wall_time() - t0;
+}
+
 /* The run's first outputs: the files of an earlier run gone (unless resumed from
  * them), config.resolved.cfg, the line that says what runs, the first monitor sample
  * and the status file. */
@@ -481,7 +546,20 @@ static int start_outputs(struct run *r, int ds)
                 integrator_name[par->integrator], par->viscous_merge ? " (viscous_merge)" : "", omp_get_max_threads(),
                 o->out_dir);
 
-    if (!r->resumed) {
+    if (r->branched) {
+        char name[17], text[1700];
+        stem_key_name(r->stem_key, name);
+        snprintf(file, sizeof file, "%s/stem", o->out_dir);
+        int len = snprintf(text, sizeof text,
+                           "# this run started from a stem (solver/stem.h): its state up to there is that of\n"
+                           "# the runs of the same key from t = 0, bit for bit; no snapshots before it\n"
+                           "stem = %s\nfrom = %s\n",
+                           name, r->stem_from);
+        if (file_write_atomic(file, text, (size_t)len) != 0) {
+            fprintf(stderr, "dfsph-solve: cannot write %s: %s\n", file, strerror(errno));
+            return EXIT_RUNTIME;
+        }
+    } else if (!r->resumed) {
         sample_monitors(r, 0);
         r->mon.next_k = 1;
         r->out.next_ckpt = 1;
@@ -490,7 +568,7 @@ static int start_outputs(struct run *r, int ds)
     r->t_start_wall = r->last_ckpt_wall = wall_time();
 
     r->pr = (struct progress){o->progress < 0 ? isatty(2) : o->progress, wall_time(), 0.0, s->t, s->step};
-    write_status(r, "running", r->resumed ? "resumed" : "started");
+    write_status(r, "running", r->resumed ? "resumed" : r->branched ? "branched" : "started");
     return RUN_GO_ON;
 }
 
@@ -559,6 +637,8 @@ static int step_until_end(struct run *r)
         sample_monitors(r, 1);
         if (checkpoint_if_due(r) != 0)
             return EXIT_RUNTIME;
+        if (r->stem_open)
+            stem_after_step(r);
         if (!o->quiet)
             progress_print(&r->pr, s, 0);
         if (wall_time() - r->last_status_wall >= 2.0)
@@ -655,6 +735,8 @@ int run_main(const struct run_opts *o)
         goto done;
     if (o->resume && ds > 0 && (rc = resume_from_checkpoint(&r)) != RUN_GO_ON)
         goto done;
+    if (o->stem_dir && (rc = stem_start(&r)) != RUN_GO_ON)
+        goto done;
     if ((rc = start_outputs(&r, ds)) != RUN_GO_ON)
         goto done;
 
@@ -670,5 +752,6 @@ done:
         sim_free(r.s);
     free(r.config);
     free(r.physics);
+    free(r.stem_key);
     return rc;
 }

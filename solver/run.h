@@ -35,6 +35,8 @@ struct run_opts {
     int quiet;
     int print_config;        /* print the resolved configuration and exit */
     int progress;        /* -1 auto (terminal), 0 plain log, 1 progress line */
+    const char *stem_dir;    /* --stem-dir: where stems are shared (stem.h); NULL: none */
+    double stem_box[4];      /* --stem-box x0, x1, y0, y1, m */
 };
 
 int run_main(const struct run_opts *o);

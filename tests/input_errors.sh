@@ -70,6 +70,9 @@ expect_error "refinement zone too narrow" "key 'resolution.refine_x1'" "three ke
 expect_error "refinement zone inside a solid" "key 'resolution.refine_x0'" "inside the solid 'bed'" -- $base --out "$W/r33" --set resolution.refine_x0=0.2 --set resolution.refine_x1=0.4 --set resolution.refine_y0=-0.05 --set resolution.refine_y1=0.0 --set resolution.h_over_dx=1.0 --dx 0.002
 expect_error "viscous_every without the merge" "key 'numerics.viscous_every'" "viscous_merge" -- $base --out "$W/r34" --set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_every=2
 expect_error "bad command-line value" "--threads" -- $base --out "$W/r18" --threads 0
+expect_error "--stem-dir without --stem-box" "--stem-dir and --stem-box go together" -- $base --out "$W/r35" --stem-dir "$W/stems"
+expect_error "--stem-box with x0 > x1" "--stem-box" "X0 < X1" -- $base --out "$W/r36" --stem-dir "$W/stems" --stem-box 1.65,1.6,0,1
+expect_error "--stem-box of three numbers" "--stem-box" "X0,X1,Y0,Y1" -- $base --out "$W/r37" --stem-dir "$W/stems" --stem-box 1.6,1.65,0
 expect_error "unknown option" "--speed" -- $base --out "$W/r19" --speed 2
 # an outlet of 1 to 2 dx is run, with a warning naming the key
 n=$((n+1))

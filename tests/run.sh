@@ -427,6 +427,9 @@ t_restart_every() {
         tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_every" kill
 }
 t_restart_term() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" term; }
+# the shared approach flow (solver/stem.h): runs started from another run's stem end in
+# the bytes of the runs from t = 0 (tests/stem.sh)
+t_stem() { tests/stem.sh "$BIN" "$OUT/stem"; }
 t_restart_damaged() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" damaged; }
 t_restart_config() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" config; }
 t_restart_diskfull() { tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart" diskfull; }
@@ -449,6 +452,7 @@ t_sweep_concurrent() { tests/sweep.sh "$BIN" "$OUT/sweep" concurrent; }
 t_sweep_failed() { tests/sweep.sh "$BIN" "$OUT/sweep" failed; }
 t_sweep_stale() { tests/sweep.sh "$BIN" "$OUT/sweep" stale; }
 t_sweep_import() { tests/sweep.sh "$BIN" "$OUT/sweep" import; }
+t_sweep_stem() { tests/sweep.sh "$BIN" "$OUT/sweep" stem; }
 # the Slurm launcher against a real single-node Slurm started for the test (skips, exit 77, if it cannot start)
 t_slurm() { tests/sweep.sh "$BIN" "$OUT/sweep" slurm; }
 
@@ -584,8 +588,8 @@ t_restart_refine() {
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }
 
 ALL=(kernel hb_slot outlet_head neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
-     poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_every restart_term restart_damaged restart_config restart_diskfull
-     faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import slurm metrics post_errors post_study
+     poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_every stem restart_term restart_damaged restart_config restart_diskfull
+     faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import sweep_stem slurm metrics post_errors post_study
      post_run post_uncertainty gci golden_check work_share refine restart_refine)
 
 # ---------------------------------------------------------------- driver

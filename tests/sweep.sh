@@ -22,6 +22,9 @@
 #                                    attempts, the others pending and run by `run`; a second import
 #                                    changes nothing; a killed import's leftovers recovered; a foreign
 #                                    run directory left alone; bad arguments exit 2
+#   sweep.sh BIN WORKDIR stem        a study with a stem box: the free flow publishes the approach flow,
+#                                    the dams start from it and end in the bytes of their runs from
+#                                    t = 0; init stores the box
 #   sweep.sh BIN WORKDIR slurm       --launcher slurm against a real single-node Slurm started for the
 #                                    test (tests/slurm_local.sh): bad options; a sweep as a job array,
 #                                    one task scancelled mid-run, resubmitted: every case done exactly
@@ -164,6 +167,12 @@ input)
     expect_error "unknown key in a level" "bad/lable.cfg:$L" "key 'axes[0].levels[1].lable'" -- init "$d/bad/lable.cfg" --results "$d/r"
     bad report 's/^scene = "flume";/scene = "flume"; report = { snapshot_cases = [ 1 ]; };/'
     expect_error "report.snapshot_cases not case ids" "bad/report.cfg:$L" "key 'report.snapshot_cases'" "not a string" -- init "$d/bad/report.cfg" --results "$d/r"
+    bad stembox 's/^scene = "flume";/scene = "flume"; stem = { box = [ 1.65, 1.6, 0.0, 1.0 ]; };/'
+    expect_error "stem.box with x0 > x1" "bad/stembox.cfg:$L" "key 'stem.box'" "x0 < x1" -- init "$d/bad/stembox.cfg" --results "$d/r"
+    bad stem3 's/^scene = "flume";/scene = "flume"; stem = { box = [ 1.6, 1.65, 0.0 ]; };/'
+    expect_error "stem.box of three numbers" "bad/stem3.cfg:$L" "key 'stem.box'" "four numbers" -- init "$d/bad/stem3.cfg" --results "$d/r"
+    bad stemkey 's/^scene = "flume";/scene = "flume"; stem = { boxes = [ 1.6, 1.65, 0.0, 1.0 ]; };/'
+    expect_error "stem without box" "bad/stemkey.cfg:$L" "key 'stem.boxes'" -- init "$d/bad/stemkey.cfg" --results "$d/r"
     bad kind 's/kind = "closed"/kind = "shut"/'
     expect_error "kind not one of the three" "bad/kind.cfg:$L" "key 'axes[0].levels[1].kind'" "not one of" -- init "$d/bad/kind.cfg" --results "$d/r"
     bad noeq 's/"time.end=0.15"/"time.end 0.15"/'
@@ -610,6 +619,44 @@ import)
         check "dfsph-sweep $(sed "s|$r|W|g" <<<"$args"): exit 2 ($(head -n 1 <<<"$out" | sed "s|$r|W|g" | cut -c1-80))" test $rc -eq 2
     done
     check "the database unchanged by them" test "$(sqlite3 "$db" "SELECT group_concat(id || status || attempts, ' ') FROM cases")" = "$before"
+    exit $fail
+    ;;
+stem)
+    # a study with a stem box (solver/stem.h): the free flow, run first, publishes the
+    # approach flow; the dams start from it; each ends in the bytes of its case run from t = 0
+    S=$W/stem_study.cfg
+    cat >"$S" <<'CFG'
+scene = "flume";
+description = "tiny stem study for the tests (1 cm, to 0.7 s)";
+set = [ "time.end=0.7", "numerics.integrator=\"rk4_rkl2\"", "numerics.cfl=1.5", "resolution.dx=0.01",
+        "output.interval=0.1" ];
+stem = { box = [ 1.60, 1.65, 0.0, 1.0 ]; };
+axes = (
+  { name = "hc_m"; key = "solids.barrier.y0"; column = "hc_m";
+    levels = (
+      { label = "F";  kind = "free";   set = [ "solids.barrier.enabled=false" ]; },
+      { label = "H0"; kind = "closed"; value = 0.0; set = [ "monitors.stop_when_settled=true" ]; },
+      { label = "H2"; kind = "open";   value = 0.02; }
+    ); }
+);
+CFG
+    r=$W/stem
+    rm -rf "$r"
+    "$SWEEP" init "$S" --results "$r" >/dev/null && "$SWEEP" run "$S" --results "$r" -j 1 >"$W/stem.out" 2>&1 ||
+        { say "the stem sweep failed:"; cat "$W/stem.out"; exit 1; }
+    check "init stored the box (table study_stem)" \
+        test "$(sqlite3 "$r/stem_study.db" "SELECT x0 || ',' || x1 || ',' || y0 || ',' || y1 FROM study_stem")" = "1.6,1.65,0.0,1.0"
+    check "F published the stem into $(basename "$r")/stem_study.stems" grep -q "the stem of this run is in $r/stem_study.stems" "$r/stem_study/F/solver.log"
+    for c in H0 H2; do
+        check "$c started from it" grep -q "starting from the stem $r/stem_study.stems/" "$r/stem_study/$c/solver.log"
+        rm -rf "$W/stem_$c.full"
+        "$BIN/dfsph-solve" "$r/stem_study/$c/case.cfg" --out "$W/stem_$c.full" --quiet 2>/dev/null ||
+            { say "$c from t = 0 failed"; exit 1; }
+        check "$c: final.h5 /particles and monitors.h5 those of the run from t = 0" \
+            eval "h5diff -q '$W/stem_$c.full/final.h5' '$r/stem_study/$c/final.h5' /particles /particles &&
+                  h5diff -q '$W/stem_$c.full/monitors.h5' '$r/stem_study/$c/monitors.h5'"
+    done
+    check "all 3 done" test "$(sqlite3 "$r/stem_study.db" "SELECT count(*) FROM cases WHERE status = 'done'")" = 3
     exit $fail
     ;;
 *) echo "unknown sweep test $WHAT"; exit 2 ;;

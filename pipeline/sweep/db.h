@@ -5,7 +5,9 @@
  *
  * Tables: schema_version (one row: 1), study (one row), cases (one row per case,
  * the columns of the contract and dfsph-sweep's own), attempts (one row per start
- * of the solver for a case). The full schema, with comments, is `db_schema_sql`
+ * of the solver for a case); study_stem (the study's stem box, zero or one row:
+ * created by init, not by the schema, so that older databases gain it; dfsph-post
+ * reads none of it). The full schema, with comments, is `db_schema_sql`
  * in db.c and is copied into docs/guide.md.
  *
  * Every change of a case's state is one transaction started with BEGIN IMMEDIATE

@@ -75,6 +75,8 @@ struct driver {
     int db_failed, launch_failed;
     int n_started, n_done, n_failed, n_interrupted, n_recovered;
     double last_recover;
+    char stem_dir[4200]; /* "": the study has no stem box; else RESULTS/<study>.stems */
+    char stem_box[128];  /* "x0,x1,y0,y1" (table study_stem): both passed to every run */
 };
 
 /* sweep_run.c: shared by the launchers */

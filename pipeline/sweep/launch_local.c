@@ -145,17 +145,19 @@ static int reap(struct driver *dr)
 static void start(struct driver *dr, struct claim *c)
 {
     struct local *lo = L_(dr);
-    char cfg[4400], log[4400], threads[16], line[6000], now[32];
+    char cfg[4400], log[4400], threads[16], line[16000], now[32];
     snprintf(cfg, sizeof cfg, "%s/case.cfg", c->run_dir);
     snprintf(log, sizeof log, "%s/solver.log", c->run_dir);
     snprintf(threads, sizeof threads, "%d", dr->threads);
     char *argv[] = {(char *)dr->o->solver, cfg, "--out", c->run_dir, "--resume", "--threads", threads, "--log",
-                    NULL};
+                    dr->stem_dir[0] ? "--stem-dir" : NULL, dr->stem_dir, "--stem-box", dr->stem_box, NULL};
     iso_now(now, sizeof now);
     snprintf(line, sizeof line,
              "=== dfsph-sweep: case %s attempt %d (driver pid %ld on %s, %s): %s %s --out %s --resume --threads %s "
-             "--log",
-             c->id, c->attempt, dr->me.pid, dr->me.host, now, dr->o->solver, cfg, c->run_dir, threads);
+             "--log%s%s%s%s",
+             c->id, c->attempt, dr->me.pid, dr->me.host, now, dr->o->solver, cfg, c->run_dir, threads,
+             dr->stem_dir[0] ? " --stem-dir " : "", dr->stem_dir, dr->stem_dir[0] ? " --stem-box " : "",
+             dr->stem_dir[0] ? dr->stem_box : "");
     /* the configuration stored at init is what runs, whatever the scene file says now.
      * A file that cannot be written (a full disk) is no fault of the case: it is left
      * interrupted, for the next run, and this driver starts no more (the Slurm

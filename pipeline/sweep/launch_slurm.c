@@ -268,6 +268,11 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
         sb_printf(&b, "max_wall=%.0f\n", max_wall(dr->o->time_limit_s));
     else
         sb_add(&b, "max_wall=\n");
+    sb_add(&b, "stem_dir=");
+    sh_quote(&b, dr->stem_dir);
+    sb_add(&b, "\nstem_box=");
+    sh_quote(&b, dr->stem_box);
+    sb_add(&b, "\n");
     sb_add(&b,
            "IFS=$'\\t' read -r id attempt dir < <(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" \"$manifest\")\n"
            "task=${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\n"
@@ -293,6 +298,7 @@ static void slurm_submit(struct driver *dr, struct claim *c, int n)
            "trap 'sig=TERM' TERM; trap 'sig=INT' INT; trap 'sig=HUP' HUP; trap 'sig=USR1' USR1\n"
            "args=(\"$dir/case.cfg\" --out \"$dir\" --resume --threads \"$threads\" --log)\n"
            "[ -n \"$max_wall\" ] && args+=(--max-wall \"$max_wall\")\n"
+           "[ -n \"$stem_dir\" ] && args+=(--stem-dir \"$stem_dir\" --stem-box \"$stem_box\")\n"
            "echo \"=== dfsph-sweep: case $id attempt $attempt (slurm task $task on $host, $(date -u +%FT%TZ)): "
            "$solver ${args[*]}\" >>\"$log\"\n"
            "OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} \"$solver\" \"${args[@]}\" >>\"$log\" 2>&1 </dev/null &\n"

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <libconfig.h>
 #include <stdarg.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -442,17 +443,51 @@ static int parse_report(struct parse *p, const config_setting_t *root)
     return 0;
 }
 
+/* stem = { box = [x0, x1, y0, y1]; }: the cases differ only in solids inside the box,
+ * so that their runs share the approach flow (solver/stem.h; dfsph-sweep run passes
+ * --stem-dir and --stem-box) */
+static int parse_stem(struct parse *p, const config_setting_t *root, struct study *s)
+{
+    static const char *const allowed[] = {"box", NULL};
+    const config_setting_t *g = config_setting_get_member(root, "stem");
+    if (!g)
+        return 0;
+    if (!config_setting_is_group(g))
+        return fail(p, g, "stem", "must be a group { box = [x0, x1, y0, y1]; }");
+    if (check_members(p, g, "stem", allowed))
+        return -1;
+    const config_setting_t *b = config_setting_get_member(g, "box");
+    if (!b)
+        return fail(p, g, "stem.box", "missing: [x0, x1, y0, y1] in m");
+    int t = config_setting_type(b);
+    if ((t != CONFIG_TYPE_ARRAY && t != CONFIG_TYPE_LIST) || config_setting_length(b) != 4)
+        return fail(p, b, "stem.box", "must be four numbers [x0, x1, y0, y1] in m");
+    for (int i = 0; i < 4; i++) {
+        const config_setting_t *e = config_setting_get_elem(b, (unsigned)i);
+        int te = config_setting_type(e);
+        if (te != CONFIG_TYPE_FLOAT && te != CONFIG_TYPE_INT && te != CONFIG_TYPE_INT64)
+            return fail(p, b, "stem.box", "element %d is not a number", i + 1);
+        s->stem_box[i] = te == CONFIG_TYPE_FLOAT ? config_setting_get_float(e) : (double)config_setting_get_int64(e);
+        if (!isfinite(s->stem_box[i]))
+            return fail(p, b, "stem.box", "element %d is not finite", i + 1);
+    }
+    if (!(s->stem_box[0] < s->stem_box[1] && s->stem_box[2] < s->stem_box[3]))
+        return fail(p, b, "stem.box", "needs x0 < x1 and y0 < y1");
+    s->has_stem = 1;
+    return 0;
+}
+
 static int parse_root(struct parse *p, const config_setting_t *root, struct study *s)
 {
     static const char *const allowed[] = {"scene", "description", "set", "presets", "default_preset",
-                                          "id_separator", "axes", "exclude", "cases", "report", NULL};
+                                          "id_separator", "axes", "exclude", "cases", "report", "stem", NULL};
     if (check_members(p, root, "", allowed) || get_string(p, root, "", "scene", 1, &s->scene) ||
         get_string(p, root, "", "description", 0, &s->description) ||
         get_string(p, root, "", "default_preset", 0, &s->default_preset) ||
         get_string(p, root, "", "id_separator", 0, &s->separator) ||
         get_set_list(p, root, "", "set", &s->set, &s->n_set))
         return -1;
-    if (parse_report(p, root))
+    if (parse_report(p, root) || parse_stem(p, root, s))
         return -1;
     if (!s->separator)
         s->separator = xstrdup("-");

@@ -85,6 +85,8 @@ struct study {
     int n_exclude;
     struct study_entry *entries;
     int n_entries;
+    int has_stem;        /* stem = { box = [x0, x1, y0, y1]; }: the cases share their approach */
+    double stem_box[4];  /* flow while the debris is clear of the box, m (solver/stem.h) */
 };
 
 /* One case of the expanded matrix. */

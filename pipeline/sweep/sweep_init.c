@@ -527,11 +527,31 @@ static int check_changes(struct init *in)
     return n_busy || n_refuse ? -1 : 0;
 }
 
+/* The study's stem box (study.h), one row of table study_stem or none: created here,
+ * not with the schema, so that a database of an earlier init gains it (dfsph-post
+ * reads neither). */
+static int write_stem_row(struct init *in)
+{
+    const struct study *s = &in->s;
+    if (db_exec(in->d,
+                "CREATE TABLE IF NOT EXISTS study_stem (\n"
+                "  x0 REAL NOT NULL, x1 REAL NOT NULL, -- the box of stem.box, m: the cases differ only inside it\n"
+                "  y0 REAL NOT NULL, y1 REAL NOT NULL) -- (solver/stem.h)",
+                "") ||
+        db_exec(in->d, "DELETE FROM study_stem", ""))
+        return -1;
+    return s->has_stem ? db_exec(in->d, "INSERT INTO study_stem (x0, x1, y0, y1) VALUES (?, ?, ?, ?)", "dddd",
+                                 s->stem_box[0], s->stem_box[1], s->stem_box[2], s->stem_box[3])
+                       : 0;
+}
+
 /* The study row: inserted by the first init, restated when the study file, scene or
  * preset changed. */
 static int write_study_row(struct init *in)
 {
     const struct study *s = &in->s;
+    if (write_stem_row(in))
+        return -1;
     if (!in->stored_preset)
         return db_exec(in->d,
                        "INSERT INTO study (name, study_file, base_scene, preset, created_at) VALUES (?, ?, ?, ?, ?)",

@@ -458,6 +458,29 @@ static void install_handlers(void)
     sigaction(SIGCHLD, &sa, NULL);
 }
 
+/* The study's stem box (table study_stem, written by init; absent in a database of
+ * before it): every run gets --stem-dir RESULTS/<study>.stems --stem-box (solver/stem.h). */
+static int read_stem(struct driver *dr)
+{
+    sqlite3_stmt *st = db_query(dr->db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'study_stem'", "");
+    if (!st)
+        return -1;
+    int have = sqlite3_step(st) == SQLITE_ROW && sqlite3_column_int(st, 0) > 0;
+    sqlite3_finalize(st);
+    if (!have)
+        return 0;
+    st = db_query(dr->db, "SELECT x0, x1, y0, y1 FROM study_stem", "");
+    if (!st)
+        return -1;
+    if (sqlite3_step(st) == SQLITE_ROW) {
+        snprintf(dr->stem_box, sizeof dr->stem_box, "%.17g,%.17g,%.17g,%.17g", sqlite3_column_double(st, 0),
+                 sqlite3_column_double(st, 1), sqlite3_column_double(st, 2), sqlite3_column_double(st, 3));
+        snprintf(dr->stem_dir, sizeof dr->stem_dir, "%s.stems", dr->paths.runs);
+    }
+    sqlite3_finalize(st);
+    return 0;
+}
+
 int sweep_run(const struct sweep_opts *o, const char *arg)
 {
     struct driver dr;
@@ -481,6 +504,12 @@ int sweep_run(const struct sweep_opts *o, const char *arg)
         return SWEEP_EXIT_INPUT;
     }
     if (db_open(dr.paths.db, 0, &dr.db)) {
+        fprintf(stderr, "dfsph-sweep: %s\n", dr.db->err);
+        db_close(dr.db);
+        free(dr.impl);
+        return SWEEP_EXIT_RUNTIME;
+    }
+    if (read_stem(&dr)) {
         fprintf(stderr, "dfsph-sweep: %s\n", dr.db->err);
         db_close(dr.db);
         free(dr.impl);

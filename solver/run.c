@@ -512,11 +512,13 @@ static void stem_after_step(struct run *r)
         return;
     char msg[1400];
     double t0 = wall_time();
-    if (stem_publish(r->o->stem_dir, r->stem_key, s, &r->mon, &r->out, r->config, r->physics, msg, sizeof msg))
+    const int pub = stem_publish(r->o->stem_dir, r->stem_key, s, &r->mon, &r->out, r->config, r->physics, msg,
+                                 sizeof msg);
+    if (pub < 0)
         fprintf(stderr, "\ndfsph-solve: warning: the stem is not published: %s\n", msg);
     else if (!r->o->quiet)
-        fprintf(stderr, "\ndfsph-solve: the stem of this run is in %s (t = %.6g s, step %lld)\n", r->o->stem_dir, s->t,
-                (long long)s->step);
+        fprintf(stderr, "\ndfsph-solve: the stem of this run is in %s (t = %.6g s, step %lld%s)\n", r->o->stem_dir,
+                s->t, (long long)s->step, pub ? "; another run had published it" : "");
     r->s->timer[TIMER_IO] += wall_time() - t0;
 }
 

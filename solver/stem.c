@@ -69,13 +69,14 @@ void stem_key_name(const char *key, char name[17])
 double stem_clearance(const struct sim *s, const double box[4])
 {
     const struct particles *pt = &s->pt;
-    double best = INFINITY;
+    double best = INFINITY; /* squared; a minimum is exact in any order: the same on any thread count */
+#pragma omp parallel for reduction(min : best) schedule(static)
     for (int i = pt->n_ghost; i < pt->n; i++) {
         const double dx = fmax(fmax(box[0] - pt->x[i], pt->x[i] - box[1]), 0.0);
         const double dy = fmax(fmax(box[2] - pt->y[i], pt->y[i] - box[3]), 0.0);
-        best = fmin(best, sqrt(dx * dx + dy * dy));
+        best = fmin(best, dx * dx + dy * dy);
     }
-    return best;
+    return sqrt(best);
 }
 
 double stem_r_share(const struct params *par)
@@ -131,7 +132,7 @@ int stem_publish(const char *dir, const char *key, const struct sim *s, const st
     stem_key_name(key, name);
     snprintf(final, sizeof final, "%s/%s", dir, name);
     if (stat(final, &st) == 0)
-        return 0;
+        return 1;
     if (file_mkdir_p(dir) != 0) {
         snprintf(msg, n, "cannot create %s: %s", dir, strerror(errno));
         return -1;
@@ -155,7 +156,7 @@ int stem_publish(const char *dir, const char *key, const struct sim *s, const st
             rc = -1;
         }
         remove_folder(stage); /* another run published the same stem first */
-        return rc;
+        return rc == 0 ? 1 : rc;
     }
     if (rc != 0) {
         remove_folder(stage);

@@ -56,8 +56,8 @@ double stem_r_share(const struct params *par);
 /* r_pub = r_share + h: a run publishes at the first step that ends nearer. */
 double stem_r_publish(const struct params *par);
 
-/* Publish the state as the stem of key into dir (created). 0: published, or
- * another run had published it; -1 with msg: not published (the run goes on). */
+/* Publish the state as the stem of key into dir (created). 0: published; 1: another
+ * run had published it (the same bits); -1 with msg: not published (the run goes on). */
 int stem_publish(const char *dir, const char *key, const struct sim *s, const struct monitor *m,
                  const struct run_outputs *o, const char *config, const char *physics, char *msg, size_t n);
 

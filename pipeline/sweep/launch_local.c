@@ -149,6 +149,7 @@ static void start(struct driver *dr, struct claim *c)
     snprintf(cfg, sizeof cfg, "%s/case.cfg", c->run_dir);
     snprintf(log, sizeof log, "%s/solver.log", c->run_dir);
     snprintf(threads, sizeof threads, "%d", dr->threads);
+    /* without a stem box the NULL in place of --stem-dir ends the list */
     char *argv[] = {(char *)dr->o->solver, cfg, "--out", c->run_dir, "--resume", "--threads", threads, "--log",
                     dr->stem_dir[0] ? "--stem-dir" : NULL, dr->stem_dir, "--stem-box", dr->stem_box, NULL};
     iso_now(now, sizeof now);

@@ -462,7 +462,8 @@ static void install_handlers(void)
  * before it): every run gets --stem-dir RESULTS/<study>.stems --stem-box (solver/stem.h). */
 static int read_stem(struct driver *dr)
 {
-    sqlite3_stmt *st = db_query(dr->db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'study_stem'", "");
+    sqlite3_stmt *st =
+        db_query(dr->db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'study_stem'", "");
     if (!st)
         return -1;
     int have = sqlite3_step(st) == SQLITE_ROW && sqlite3_column_int(st, 0) > 0;

@@ -2,7 +2,7 @@
 # Fault injection (issue 9): make the writes of each write site fail in turn, with the
 # LD_PRELOAD shim TESTBIN/faultshim.so (tests/faultshim.c), and check what is left.
 #
-#   faults.sh BIN TESTBIN WORKDIR [solver|sweep|post ...]   (default: all three; post needs
+#   faults.sh BIN TESTBIN WORKDIR [solver|stem|sweep|post ...]   (default: all four; post needs
 #                                                           sweep's reference; sweep_init: init only;
 #                                                           sweep_import: import only)
 #
@@ -44,7 +44,7 @@
 #     committed before is kept, and the resume / rerun gives the undisturbed results
 set -u
 BIN=$1; TESTBIN=$2; W=$3; shift 3
-PARTS=("$@"); [ ${#PARTS[@]} -eq 0 ] && PARTS=(solver sweep post)
+PARTS=("$@"); [ ${#PARTS[@]} -eq 0 ] && PARTS=(solver stem sweep post)
 SOLVE="$BIN/dfsph-solve"; SWEEP="$BIN/dfsph-sweep"; POST="$BIN/dfsph-post"
 SHIM=$(cd "$(dirname "$TESTBIN/faultshim.so")" && pwd)/faultshim.so
 K=${FAULTS_SAMPLE:-7}
@@ -279,6 +279,108 @@ solver_part() {
     solver_short checkpoint '*/checkpoint_*' 3 full
     solver_short final '*/final.h5*' 1
     solver_full
+}
+
+# ------------------------------------------------------------------ the stems
+# --stem-dir (solver/stem.h): publishing a stem is not the run's result, so a failed
+# write there is a warning and the run goes on (exit 0, the undisturbed results). What
+# is left in the stem folder is no stem or a whole one (key.txt and a valid
+# checkpoint), never a staging folder, and a second run of the key then starts from
+# that stem or from t = 0, and ends in the undisturbed final.h5 and monitors.h5
+# either way. The box lies just ahead of the debris (published at t = 0.046 s of 0.1).
+STEM_BOX=0.72,0.8,0,1
+same_end() { # dir: final.h5 /particles and monitors.h5 of the undisturbed run; echo the differences
+    local d=$1 r=$W/solver/ref
+    h5diff -q "$r/final.h5" "$d/final.h5" /particles /particles >/dev/null 2>&1 || echo -n "final.h5 "
+    h5diff -q "$r/monitors.h5" "$d/monitors.h5" >/dev/null 2>&1 || echo -n "monitors.h5 "
+}
+# what a stem folder holds: "none", "one" (whole and valid), or a problem
+stem_left() { # stems dir
+    local s=$1 n
+    ls -d "$s"/*.tmp.* >/dev/null 2>&1 && { echo "left $(cd "$s" && ls -d ./*.tmp.*)"; return; }
+    n=$(find "$s" -mindepth 1 -maxdepth 1 -type d 2>/dev/null | wc -l)
+    [ "$n" -eq 0 ] && { echo none; return; }
+    [ "$n" -eq 1 ] || { echo "$n stems"; return; }
+    local one; one=$(find "$s" -mindepth 1 -maxdepth 1 -type d)
+    [ -s "$one/key.txt" ] || { echo "a stem without key.txt"; return; }
+    local c; c=$(ls "$one"/checkpoint_*.h5 2>/dev/null)
+    [ -n "$c" ] && "$TESTBIN/check_checkpoint" "$c" >/dev/null 2>&1 || { echo "a stem without a valid checkpoint"; return; }
+    echo one
+}
+stem_part() {
+    mkdir -p "$W/solver"
+    rm -rf "$W/solver/ref" # made again: a stale one (another build) differs in its code_version
+    "$SOLVE" "${CASE[@]}" --out "$W/solver/ref" 2>"$W/solver/ref.err" || { say "stem: the reference run failed  FAIL"; fail=1; return; }
+    local base=$W/solver/stem d i n st why left ok=0 nf=0 glob='*/solver/stem.*.stems/*'
+    rm -rf "$base".*
+    with_shim "$glob" 0 "$base.count" "$SOLVE" "${CASE[@]}" --out "$base.count" --stem-dir "$base.count.stems" \
+        --stem-box "$STEM_BOX" 2>"$base.count.err" || { say "stem: the counting run failed: $(tail -1 "$base.count.err")  FAIL"; fail=1; return; }
+    n=$(calls_of "$base.count")
+    [ "$n" -gt 0 ] && [ "$(stem_left "$base.count.stems")" = one ] ||
+        { say "stem: the counting run published no stem ($n write calls in its folder)  FAIL"; fail=1; return; }
+    local idx; idx=$(sample "$n" | tr '\n' ' ')
+    for i in $idx; do
+        d=$base.$i
+        with_shim "$glob" "$i" "$d" "$SOLVE" "${CASE[@]}" --out "$d" --stem-dir "$d.stems" --stem-box "$STEM_BOX" 2>"$d.err"; st=$?
+        why=""
+        [ "$(failed_of "$d")" -eq 1 ] || why+="call $i not reached; "
+        grep -qE "Sanitizer|runtime error:" "$d.err" && why+="sanitizer report; "
+        [ $st -eq 0 ] || why+="exit $st (expected 0); "
+        local df; df=$(same_run "$d"); [ -n "$df" ] && why+="differs: $df; "
+        left=$(stem_left "$d.stems")
+        case $left in none | one) ;; *) why+="$left; " ;; esac
+        # no stem: a warning says why. A stem: the failed call was the fsync of a folder
+        # (the staging folder's, by checkpoint_write), whose status dfsph ignores
+        # everywhere (fileutil.h): the rename is done, and a stem lost at a power cut
+        # is no stem or one its seal refuses (from t = 0 either way)
+        local warned=0
+        grep -q "^dfsph-solve: warning: the stem is not published: " "$d.err" && warned=1
+        case $left/$warned/$(failed_call "$d") in
+        none/1/* | "one/0/fsync "*.tmp.*) ;;
+        none/* | one/*) why+="$left stem, warning $warned after $(failed_call "$d"); " ;;
+        esac
+        # a second run of the key, from the stem if there is one
+        "$SOLVE" "${CASE[@]}" --out "$d.next" --stem-dir "$d.stems" --stem-box "$STEM_BOX" 2>"$d.next.err" ||
+            why+="the next run failed: $(tail -1 "$d.next.err"); "
+        local from=t0
+        grep -q "^dfsph-solve: starting from the stem " "$d.next.err" && from=stem
+        [ "$from/$left" = stem/one ] || [ "$from/$left" = t0/none ] || why+="the next run started from $from with $left stem; "
+        df=$(same_end "$d.next"); [ -n "$df" ] && why+="the next run differs: $df; "
+        if [ -z "$why" ]; then
+            say "stem call $i ($(failed_call "$d")): exit 0$([ $warned = 1 ] && echo " with a warning"), same results; $left stem left, the next run from ${from/t0/t = 0}: same results  ok"
+        else
+            say "stem call $i ($(failed_call "$d")): $why FAIL"; ok=1
+        fi
+        nf=$((nf + 1))
+    done
+    say "== stem publish: $n calls ($(kinds "$base.count")), $nf failed in turn (calls $idx)$([ $ok -eq 0 ] && echo "  ok" || echo "  FAIL")"
+    [ $ok -eq 0 ] || fail=1
+    stem_branch_file
+}
+# The branched run's own record RUN_DIR/stem (which stem it started from) is part of
+# its results: its write failing is exit 1 naming it, and a rerun (--resume, as the
+# sweep reruns) starts from the stem again and ends in the undisturbed results.
+stem_branch_file() {
+    local stems=$W/solver/stem.count.stems base=$W/solver/stem_file d i st why glob='*/solver/stem_file.*/stem*'
+    rm -rf "$base".*
+    for i in 1 3; do
+        d=$base.$i
+        with_shim "$glob" "$i" "$d" "$SOLVE" "${CASE[@]}" --out "$d" --stem-dir "$stems" --stem-box "$STEM_BOX" 2>"$d.err"; st=$?
+        why=""
+        [ "$(failed_of "$d")" -eq 1 ] || why+="call $i not reached; "
+        grep -qE "Sanitizer|runtime error:" "$d.err" && why+="sanitizer report; "
+        [ $st -eq 1 ] || why+="exit $st (expected 1); "
+        local msg; msg=$(grep -m1 "^dfsph-solve: cannot write .*/stem: " "$d.err" | sed "s|$W/||g" | cut -c14-140)
+        [ -n "$msg" ] || why+="no message naming the stem file; "
+        ls "$d"/*.tmp >/dev/null 2>&1 && why+=" left $(cd "$d" && ls *.tmp)"
+        "$SOLVE" "${CASE[@]}" --out "$d" --resume --stem-dir "$stems" --stem-box "$STEM_BOX" 2>"$d.resume.err" ||
+            why+=" the rerun failed: $(tail -1 "$d.resume.err")"
+        grep -q "^dfsph-solve: starting from the stem " "$d.resume.err" || why+=" the rerun did not start from the stem"
+        [ -s "$d/stem" ] || why+=" no $d/stem after the rerun"
+        local df; df=$(same_end "$d"); [ -n "$df" ] && why+=" after the rerun, differs: $df"
+        verdict "the branched run's stem file, call $i ($(failed_call "$d"))" "$why" \
+            "exit 1 \"$msg\"; rerun from the stem: same results"
+    done
 }
 
 # ------------------------------------------------------------------ dfsph-sweep
@@ -611,6 +713,7 @@ post_part() {
 for p in "${PARTS[@]}"; do
     case $p in
     solver) solver_part ;;
+    stem) stem_part ;;
     sweep) sweep_part; sweep_init_site; sweep_import_site; sweep_files ;;
     sweep_init) mkdir -p "$W/sweep"; write_study; sweep_init_site ;;
     sweep_import)

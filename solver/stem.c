@@ -137,8 +137,16 @@ int stem_publish(const char *dir, const char *key, const struct sim *s, const st
         snprintf(msg, n, "cannot create %s: %s", dir, strerror(errno));
         return -1;
     }
-    /* staged privately, renamed whole: a reader sees no stem or a complete one */
-    snprintf(stage, sizeof stage, "%s.tmp.%ld", final, (long)getpid());
+    /* staged privately, renamed whole: a reader sees no stem or a complete one. The
+     * host is in the name with the pid: the runs of a Slurm study share DIR across
+     * nodes, whose pids (in containers, from 1) may be the same */
+    char host[64] = "";
+    if (gethostname(host, sizeof host - 1) != 0)
+        host[0] = '\0';
+    for (char *c = host; *c; c++)
+        if (*c == '/' || *c == '.')
+            *c = '_';
+    snprintf(stage, sizeof stage, "%s.tmp.%s.%ld", final, host, (long)getpid());
     remove_folder(stage);
     if (mkdir(stage, 0777) != 0) {
         snprintf(msg, n, "cannot create %s: %s", stage, strerror(errno));

@@ -11,7 +11,8 @@
 # timed in one stretch says `segments = 1`). Machine time: ~2.5 h on 2 cores
 # (docs/reference/paper.txt: the runs alone). SWEEP_STUDY and SWEEP_PRESET (default
 # test_program, paper) time another study, into $REF/sweep_<study>_<preset>.txt (the
-# script's own check: SWEEP_STUDY=test_tiny SWEEP_PRESET= REF=/tmp/x, seconds).
+# script's own check: SWEEP_STUDY=test_tiny SWEEP_PRESET= REF=/tmp/x, seconds). After
+# each stretch a calibration run measures the machine's speed (calibrate, below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REF=${REF:-docs/reference}
@@ -30,12 +31,34 @@ if [ ! -d "$W/dfsph/.git" ]; then
     git -C "$W/dfsph" checkout -q "$rev"
 fi
 have=$(git -C "$W/dfsph" rev-parse HEAD)
-[ "$have" = "$rev" ] || { echo "reference_sweep: $W holds $have, not HEAD $rev: use another SWEEP_DIR"; exit 2; }
+# a sweep begun at an older commit is resumed, and times that commit
+[ "$have" = "$rev" ] || { echo "reference_sweep: resuming the sweep of $(git -C "$W/dfsph" rev-parse --short HEAD) in $W (HEAD is $(git rev-parse --short HEAD))"; rev=$have; }
+# The machine's speed at the end of each stretch, outside the timed part: two runs of
+# the 2.5 mm flume at once (as the sweep runs them: 1 thread each), CALIB_STEPS steps
+# of the paper preset's numerics from t = 0; steps/s of each, from its timing.txt.
+# Shared cores vary: one case has run at 37-40 and at 57-61 steps/s two at a time on
+# the same machine on other days, so a wall is read beside this number.
+calibrate() {
+    local b=$W/dfsph/bin/dfsph-solve c=$W/calib.d k
+    [ -x "$b" ] || return 0
+    rm -rf "$c"; mkdir -p "$c"
+    for k in 1 2; do
+        "$b" "$W/dfsph/configs/flume.cfg" --dx "${CALIB_DX:-0.0025}" --steps "${CALIB_STEPS:-300}" --threads 1 --quiet \
+            --set numerics.integrator='"leapfrog_rkl2"' --set numerics.cfl=1 --set numerics.viscous_merge=true \
+            --out "$c/$k" 2>/dev/null &
+    done
+    wait
+    for k in 1 2; do
+        awk '$1 == "steps" { n = $2 } $1 == "wall" { w = $2 } END { if (w > 0) printf "%.1f\n", n / w }' "$c/$k/timing.txt" 2>/dev/null
+    done | paste -sd ' ' >>"$W/calib"
+    rm -rf "$c"
+}
 t0=$(date +%s.%N)
 st=0
 make -C "$W/dfsph" sweep STUDY="$study" PRESET="$preset" || st=$?
 t1=$(date +%s.%N)
 awk -v a="$t0" -v b="$t1" -v s="$st" 'BEGIN { printf "%.1f %d\n", b - a, s }' >>"$W/segments"
+calibrate
 [ $st -eq 0 ] || { echo "reference_sweep: make sweep ended with $st; run again with SWEEP_DIR=$W to resume"; exit $st; }
 db=$W/dfsph/results/$study.db
 {
@@ -45,6 +68,7 @@ db=$W/dfsph/results/$study.db
     echo "cases = $(sqlite3 "$db" "SELECT count(*) FROM cases WHERE status = 'done'") done of $(sqlite3 "$db" "SELECT count(*) FROM cases")"
     echo "runs_wall_s = $(sqlite3 "$db" "SELECT printf('%.0f', sum(wall_s)) FROM cases") (the runs' walls summed: core time)"
     echo "segments = $(wc -l <"$W/segments") (stretches of wall time; 1: uninterrupted)"
+    [ -s "$W/calib" ] && echo "calib_steps_per_s = $(paste -sd ';' "$W/calib") (after each stretch: two 2.5 mm flume runs at once, ${CALIB_STEPS:-300} steps of the paper preset's numerics, 1 thread each; the machine's speed)"
     awk '{ s += $1 } END { printf "wall_s = %.0f\n", s }' "$W/segments"
 } >"$out"
 cat "$out"

@@ -101,10 +101,14 @@ bad_exit() { # status errfile file
 CASE=(configs/flume.cfg --dx 0.02 --until 0.1 --set solids.barrier.enabled=false --set numerics.integrator=rk4_rkl2
       --set checkpoint.interval=0.02 --set output.interval=0.05 --threads 1 --quiet)
 
-same_run() { # dir: the same results as the undisturbed run; echo the differences
-    local d=$1 r=$W/solver/ref f b
+same_end() { # dir: final.h5 /particles and monitors.h5 of the undisturbed run; echo the differences
+    local d=$1 r=$W/solver/ref
     h5diff -q "$r/final.h5" "$d/final.h5" /particles /particles >/dev/null 2>&1 || echo -n "final.h5 "
     h5diff -q "$r/monitors.h5" "$d/monitors.h5" >/dev/null 2>&1 || echo -n "monitors.h5 "
+}
+same_run() { # dir: the same results as the undisturbed run; echo the differences
+    local d=$1 r=$W/solver/ref f b
+    same_end "$d"
     for f in "$r"/snap_*.h5; do
         b=$(basename "$f")
         h5diff -q "$f" "$d/$b" /particles /particles >/dev/null 2>&1 || echo -n "$b "
@@ -265,6 +269,7 @@ solver_part() {
     mkdir -p "$W/solver"
     rm -rf "$W/solver/ref"
     "$SOLVE" "${CASE[@]}" --out "$W/solver/ref" 2>"$W/solver/ref.err" || { say "reference run failed  FAIL"; fail=1; return; }
+    SOLVER_REF_MADE=1
     solver_site checkpoint '*/checkpoint_*'
     solver_site monitors '*/monitors.h5*'
     solver_site snapshot '*/snap_*|*/snapshots.xmf*'
@@ -289,11 +294,6 @@ solver_part() {
 # that stem or from t = 0, and ends in the undisturbed final.h5 and monitors.h5
 # either way. The box lies just ahead of the debris (published at t = 0.046 s of 0.1).
 STEM_BOX=0.72,0.8,0,1
-same_end() { # dir: final.h5 /particles and monitors.h5 of the undisturbed run; echo the differences
-    local d=$1 r=$W/solver/ref
-    h5diff -q "$r/final.h5" "$d/final.h5" /particles /particles >/dev/null 2>&1 || echo -n "final.h5 "
-    h5diff -q "$r/monitors.h5" "$d/monitors.h5" >/dev/null 2>&1 || echo -n "monitors.h5 "
-}
 # what a stem folder holds: "none", "one" (whole and valid), or a problem
 stem_left() { # stems dir
     local s=$1 n
@@ -309,8 +309,11 @@ stem_left() { # stems dir
 }
 stem_part() {
     mkdir -p "$W/solver"
-    rm -rf "$W/solver/ref" # made again: a stale one (another build) differs in its code_version
-    "$SOLVE" "${CASE[@]}" --out "$W/solver/ref" 2>"$W/solver/ref.err" || { say "stem: the reference run failed  FAIL"; fail=1; return; }
+    # solver_part's reference, or one made here: a stale one (another build) differs in its code_version
+    if [ -z "${SOLVER_REF_MADE:-}" ]; then
+        rm -rf "$W/solver/ref"
+        "$SOLVE" "${CASE[@]}" --out "$W/solver/ref" 2>"$W/solver/ref.err" || { say "stem: the reference run failed  FAIL"; fail=1; return; }
+    fi
     local base=$W/solver/stem d i n st why left ok=0 nf=0 glob='*/solver/stem.*.stems/*'
     rm -rf "$base".*
     with_shim "$glob" 0 "$base.count" "$SOLVE" "${CASE[@]}" --out "$base.count" --stem-dir "$base.count.stems" \

@@ -20,6 +20,10 @@ export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 # sanitizer runs: fail on the first report
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# dfsph-sweep's widening (the last run of a sweep resumed with the idle cores) only in
+# the test that asks for it (sweep_widen): runs slowed by sanitizers or valgrind would
+# otherwise be widened in other tests and change the attempts they count
+export DFSPH_SWEEP_WIDEN_MIN=${DFSPH_SWEEP_WIDEN_MIN:-1e9}
 
 solve() { "$SOLVE" "$@" --quiet; }
 # is_num VALUE: VALUE is a finite decimal number (a value parsed from a program's output:
@@ -453,6 +457,7 @@ t_sweep_failed() { tests/sweep.sh "$BIN" "$OUT/sweep" failed; }
 t_sweep_stale() { tests/sweep.sh "$BIN" "$OUT/sweep" stale; }
 t_sweep_import() { tests/sweep.sh "$BIN" "$OUT/sweep" import; }
 t_sweep_stem() { tests/sweep.sh "$BIN" "$OUT/sweep" stem; }
+t_sweep_widen() { tests/sweep.sh "$BIN" "$OUT/sweep" widen; }
 # the Slurm launcher against a real single-node Slurm started for the test (skips, exit 77, if it cannot start)
 t_slurm() { tests/sweep.sh "$BIN" "$OUT/sweep" slurm; }
 
@@ -589,7 +594,7 @@ t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty";
 
 ALL=(kernel hb_slot outlet_head neighbour input_errors cli blowup wall_clamp hydrostatic poiseuille_newtonian wall_slip leapfrog viscous_startup poiseuille_bingham
      poiseuille_hb dambreak_water surface_shift threads wait_policy outputs_inert clamp_partial restart_kill restart_leapfrog restart_merge restart_every stem restart_term restart_damaged restart_config restart_diskfull
-     faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import sweep_stem slurm metrics post_errors post_study
+     faults fuzz_replay sql_audit sweep_input sweep_kill sweep_term sweep_concurrent sweep_failed sweep_stale sweep_import sweep_stem sweep_widen slurm metrics post_errors post_study
      post_run post_uncertainty gci golden_check work_share refine restart_refine)
 
 # ---------------------------------------------------------------- driver

@@ -25,6 +25,9 @@
 #   sweep.sh BIN WORKDIR stem        a study with a stem box: the free flow publishes the approach flow,
 #                                    the dams start from it and end in the bytes of their runs from
 #                                    t = 0; init stores the box
+#   sweep.sh BIN WORKDIR widen       nothing left to start and a core idle: the last run checkpoints and
+#                                    resumes with 2 threads, in the bytes of a 1-thread run from t = 0;
+#                                    --no-widen keeps it at 1, and so do steps shorter than DFSPH_SWEEP_WIDEN_STEP
 #   sweep.sh BIN WORKDIR slurm       --launcher slurm against a real single-node Slurm started for the
 #                                    test (tests/slurm_local.sh): bad options; a sweep as a job array,
 #                                    one task scancelled mid-run, resubmitted: every case done exactly
@@ -657,6 +660,61 @@ CFG
                   h5diff -q '$W/stem_$c.full/monitors.h5' '$r/stem_study/$c/monitors.h5'"
     done
     check "all 3 done" test "$(sqlite3 "$r/stem_study.db" "SELECT count(*) FROM cases WHERE status = 'done'")" = 3
+    exit $fail
+    ;;
+widen)
+    # the last run alone on the cores: with -j 2 and nothing left to claim, the driver
+    # stops it (SIGTERM: it checkpoints) and resumes it with 2 threads; its results are
+    # the bytes of a 1-thread run from t = 0. DFSPH_SWEEP_WIDEN_MIN=2: widen a run with
+    # 2 s or more left by its rate (the default, 60 s, is longer than these runs; the
+    # estimate needs 3 s of the run's wall, so H2 runs ~13 s on one thread), and
+    # DFSPH_SWEEP_WIDEN_STEP=0: whatever its steps take. Mode short: steps shorter than
+    # DFSPH_SWEEP_WIDEN_STEP (1 s here; the default, 20 ms, is near H2's ~5 ms steps
+    # under the sanitizers) are not widened
+    S=$W/widen_study.cfg
+    cat >"$S" <<'CFG'
+scene = "flume";
+description = "tiny widening study for the tests (F: 2 cm to 0.1 s; H2: 1 cm to 1 s)";
+set = [ "numerics.integrator=\"rk4_rkl2\"", "checkpoint.interval=0.02", "output.interval=0.05",
+        "resolution.dx=0.01", "time.end=1" ];
+axes = (
+  { name = "hc_m"; key = "solids.barrier.y0"; column = "hc_m";
+    levels = (
+      { label = "F";  kind = "free"; set = [ "solids.barrier.enabled=false", "resolution.dx=0.02", "time.end=0.1" ]; },
+      { label = "H2"; kind = "open"; value = 0.02; }
+    ); }
+);
+CFG
+    for mode in widen fixed short; do
+        r=$W/$mode; rm -rf "$r"
+        opt=; [ $mode = fixed ] && opt=--no-widen
+        step=0; [ $mode = short ] && step=1
+        "$SWEEP" init "$S" --results "$r" >/dev/null &&
+            DFSPH_SWEEP_WIDEN_MIN=2 DFSPH_SWEEP_WIDEN_STEP=$step "$SWEEP" run "$S" --results "$r" -j 2 $opt >"$r.out" 2>&1 ||
+            { say "the $mode sweep failed:"; cat "$r.out"; exit 1; }
+        log=$r/widen_study/H2/solver.log
+        starts=$(grep -c '^=== dfsph-sweep: case H2 attempt [0-9]* (' "$log")
+        two=$(grep -c '^=== dfsph-sweep: case H2 attempt 2 (.* --threads 2 ' "$log")
+        say "$mode: $(grep -c ' widen ' "$r.out") widen lines; H2 started $starts times, attempt 2 with 2 threads: $two;" \
+            "$(tail -2 "$r.out" | head -1)"
+        if [ $mode = widen ]; then
+            left=$(sed -n 's/.* widen .*H2 .*SIGTERM.*, ~\([0-9]*\) s left$/\1/p' "$r.out")
+            check "widen: H2 stopped once nothing was left to start (~${left:-?} s left by its rate, >= 2), resumed from its checkpoint with 2 threads" \
+                bash -c "[ '${left:-0}' -ge 2 ] && grep -q 'widen .*H2 .*resumes with 2 threads' '$r.out' &&
+                         [ $starts -eq 2 ] && [ $two -eq 1 ] && grep -q 'resuming from' '$log'"
+            check "widen: not counted as an interruption (0 interrupted), exit 0" \
+                grep -q 'this driver started 3 runs: 2 done, 0 failed, 0 interrupted' "$r.out"
+        else
+            check "$mode: H2 started once, no widen line" bash -c "[ $starts -eq 1 ] && ! grep -q ' widen ' '$r.out'"
+        fi
+        check "$mode: both done" test "$(sqlite3 "$r/widen_study.db" "SELECT count(*) FROM cases WHERE status = 'done'")" = 2
+    done
+    rm -rf "$W/widen_H2.full"
+    "$BIN/dfsph-solve" "$W/widen/widen_study/H2/case.cfg" --out "$W/widen_H2.full" --threads 1 --quiet 2>/dev/null ||
+        { say "H2 from t = 0 failed"; exit 1; }
+    check "widen: H2's final.h5 /particles and monitors.h5 those of a 1-thread run from t = 0" \
+        eval "h5diff -q '$W/widen_H2.full/final.h5' '$W/widen/widen_study/H2/final.h5' /particles /particles &&
+              h5diff -q '$W/widen_H2.full/monitors.h5' '$W/widen/widen_study/H2/monitors.h5'"
     exit $fail
     ;;
 *) echo "unknown sweep test $WHAT"; exit 2 ;;

@@ -16,6 +16,18 @@
  * The solvers get SIGTERM when the driver dies (PR_SET_PDEATHSIG): they
  * checkpoint and exit; the next driver recovers their cases (sweep_run.c).
  * cancel: SIGTERM to the runs (they checkpoint), then SIGKILL.
+ *
+ * Widening: runs start with the driver's threads (1 when -j > 1), so at the end of
+ * a sweep the last run works alone on one core while the others idle. Once nothing
+ * is left to claim and the runs use fewer threads than the budget (jobs x threads),
+ * the run with the most time left (at least widen_min_s, 60 s, by its rate since its
+ * first progress reading) gets SIGTERM: it checkpoints and exits 75, and is resumed
+ * at once with the idle threads added. Only a run whose steps take widen_step_s
+ * (20 ms) or more: a second thread costs each step 2-3 ms of (passive) barrier waits,
+ * so it slows the short steps of a small run (docs/performance.md, "Widening": the
+ * flume at 1 cm, 1.2 ms steps on one thread, 2.3 ms on two; at 2.5 mm 17.7 and 12.0). The same bits: a run's results depend neither
+ * on its threads nor on a resume (docs/architecture.md). Its attempts count the
+ * restart; the outcome line says "widen". --no-widen keeps the threads fixed.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -33,9 +45,13 @@
 struct slot {
     pid_t pid;
     char *id, *run_dir, *log;
-    int attempt;
+    int attempt, threads;
     long long log_from; /* where this attempt's output starts in solver.log */
     double t0, last_progress;
+    int has_first;           /* first progress reading of this attempt: */
+    double first_t, first_w; /* its simulated time and the solver's wall then, s */
+    long long first_step;    /* and its step */
+    int widen;               /* stopped to resume with more threads (widening) */
 };
 
 struct local {
@@ -101,7 +117,12 @@ static void finish_slot(struct driver *dr, struct slot *s, int wstatus)
             error = sb_take(&b);
         }
     }
-    int external = strcmp(outcome, "interrupted") == 0 && sweep_stop_requests() == 0;
+    int widened = s->widen && strcmp(outcome, "interrupted") == 0;
+    int external = strcmp(outcome, "interrupted") == 0 && sweep_stop_requests() == 0 && !widened;
+    if (s->widen && !widened) { /* it ended otherwise (done just then, failed): no restart */
+        free(dr->widen_id);
+        dr->widen_id = NULL;
+    }
     char line[1600], t[64] = "";
     if (has_rs)
         snprintf(t, sizeof t, ", t = %.6g s", rs.time);
@@ -112,7 +133,15 @@ static void finish_slot(struct driver *dr, struct slot *s, int wstatus)
                         has_rs && rs.end_time > 0, has_rs ? rs.end_time : 0.0);
     if (rc < 0)
         db_error(dr);
-    report_outcome(dr, s->id, s->attempt, outcome, how, wall, error, external);
+    if (widened) { /* resumed at once: not an interruption of the sweep */
+        char ts[16];
+        stamp(ts, sizeof ts);
+        printf("[%s] %-11s %-12s attempt %d  checkpointed%s  wall %.1f s: resumes with %d threads\n", ts, "widen",
+               s->id, s->attempt, t, wall, dr->widen_threads);
+        fflush(stdout);
+    } else {
+        report_outcome(dr, s->id, s->attempt, outcome, how, wall, error, external);
+    }
     free(error);
     free(s->id);
     free(s->run_dir);
@@ -148,7 +177,18 @@ static void start(struct driver *dr, struct claim *c)
     char cfg[4400], log[4400], threads[16], line[16000], now[32];
     snprintf(cfg, sizeof cfg, "%s/case.cfg", c->run_dir);
     snprintf(log, sizeof log, "%s/solver.log", c->run_dir);
-    snprintf(threads, sizeof threads, "%d", dr->threads);
+    int n_threads = dr->threads;
+    if (dr->widen_id && strcmp(dr->widen_id, c->id) == 0) {
+        int used = 0;
+        for (int i = 0; i < lo->n_slot; i++)
+            used += lo->slot[i].threads;
+        n_threads = dr->widen_threads < dr->budget - used ? dr->widen_threads : dr->budget - used;
+        if (n_threads < dr->threads)
+            n_threads = dr->threads;
+        free(dr->widen_id);
+        dr->widen_id = NULL;
+    }
+    snprintf(threads, sizeof threads, "%d", n_threads);
     /* without a stem box the NULL in place of --stem-dir ends the list */
     char *argv[] = {(char *)dr->o->solver, cfg, "--out", c->run_dir, "--resume", "--threads", threads, "--log",
                     dr->stem_dir[0] ? "--stem-dir" : NULL, dr->stem_dir, "--stem-box", dr->stem_box, NULL};
@@ -240,6 +280,7 @@ static void start(struct driver *dr, struct claim *c)
     s->run_dir = xstrdup(c->run_dir);
     s->log = xstrdup(log);
     s->attempt = c->attempt;
+    s->threads = n_threads;
     s->log_from = log_from;
     s->t0 = s->last_progress = mono_now();
     sigprocmask(SIG_SETMASK, &old, NULL);
@@ -266,10 +307,18 @@ static void update_progress(struct driver *dr)
     double now = mono_now();
     for (int i = 0; i < lo->n_slot; i++) {
         struct slot *s = &lo->slot[i];
+        struct run_status rs;
+        /* the first reading as soon as the solver has written one (widening's rate is
+         * taken from it); the database only every 10 s */
+        if (!s->has_first && run_status_read(s->run_dir, &rs) == 0 && rs.pid == (long)s->pid) {
+            s->has_first = 1;
+            s->first_t = rs.time;
+            s->first_w = rs.wall;
+            s->first_step = rs.step;
+        }
         if (now - s->last_progress < 10.0)
             continue;
         s->last_progress = now;
-        struct run_status rs;
         if (run_status_read(s->run_dir, &rs) != 0 || rs.pid != (long)s->pid)
             continue;
         if (db_exec(dr->db, "UPDATE cases SET sim_time = ?, end_time = ? WHERE id = ? AND attempts = ?", "ddti",
@@ -278,6 +327,62 @@ static void update_progress(struct driver *dr)
     }
 }
 
+
+/* ------------------------------------------------------------ widening */
+
+/* Seconds the run in s has left by its rate since its first progress reading, and
+ * the wall of one of its steps (*step_s); -1 when there is no estimate yet (less than
+ * 3 s of its wall between the readings: the solver writes its status every 2 s). */
+static double time_left(const struct slot *s, double *step_s)
+{
+    struct run_status rs;
+    if (!s->has_first || run_status_read(s->run_dir, &rs) != 0 || rs.pid != (long)s->pid)
+        return -1.0;
+    double dw = rs.wall - s->first_w, dt = rs.time - s->first_t;
+    long long dn = rs.step - s->first_step;
+    if (dw < 3.0 || dt <= 0.0 || dn <= 0 || rs.end_time <= rs.time)
+        return -1.0;
+    *step_s = dw / (double)dn;
+    return (rs.end_time - rs.time) * dw / dt;
+}
+
+/* Nothing left to claim and threads of the budget idle: stop the run with the most
+ * time left (it checkpoints); it is resumed with them (start). */
+static void maybe_widen(struct driver *dr)
+{
+    struct local *lo = L_(dr);
+    if (dr->o->no_widen || dr->widen_id || !dr->claim_idle || sweep_stop_requests() || dr->db_failed ||
+        dr->launch_failed || lo->n_slot == 0)
+        return;
+    int used = 0;
+    for (int i = 0; i < lo->n_slot; i++)
+        used += lo->slot[i].threads;
+    if (used >= dr->budget)
+        return;
+    int best = -1;
+    double best_left = -1.0;
+    for (int i = 0; i < lo->n_slot; i++) {
+        double step_s = 1e30, left = dr->o->widen_min_s > 0 ? time_left(&lo->slot[i], &step_s) : 0.0;
+        if (left >= dr->o->widen_min_s && left >= best_left && step_s >= dr->o->widen_step_s) {
+            best = i;
+            best_left = left;
+        }
+    }
+    if (best < 0)
+        return;
+    struct slot *s = &lo->slot[best];
+    if (kill(s->pid, SIGTERM) != 0)
+        return;
+    s->widen = 1;
+    dr->widen_id = xstrdup(s->id);
+    dr->widen_threads = s->threads + dr->budget - used;
+    char ts[16];
+    stamp(ts, sizeof ts);
+    printf("[%s] %-11s %-12s attempt %d  nothing left to start, %d of %d threads idle: SIGTERM (it checkpoints)"
+           ", ~%.0f s left\n",
+           ts, "widen", s->id, s->attempt, dr->budget - used, dr->budget, best_left);
+    fflush(stdout);
+}
 
 /* ------------------------------------------------------------ the launcher */
 
@@ -300,6 +405,8 @@ static int local_poll(struct driver *dr)
     int any = reap(dr);
     if (!dr->db_failed)
         update_progress(dr);
+    if (!any) /* after a run ended, claim first: a failed case may be retried */
+        maybe_widen(dr);
     return any;
 }
 
@@ -335,6 +442,8 @@ int local_runs(struct driver *dr, const char *id)
 
 void local_free(struct driver *dr)
 {
+    free(dr->widen_id);
+    dr->widen_id = NULL;
     if (dr->L == &launcher_local && dr->impl) {
         free(L_(dr)->slot);
         free(dr->impl);

@@ -46,6 +46,11 @@ static const char usage[] =
     "                  directories moved aside to <dir>.superseded.N\n"
     "  -j N            run: N runs at once (default: the cores / threads per run)\n"
     "  --threads T     run: OpenMP threads per run (default: 1 when N > 1, else the cores)\n"
+    "  --no-widen      run: keep each run's threads; by default, once nothing is left to\n"
+    "                  start and cores of the -j x --threads budget are idle, a run with\n"
+    "                  a minute or more to go and steps of 20 ms or more checkpoints and\n"
+    "                  resumes with them (the same bits: results do not depend on the\n"
+    "                  threads)\n"
     "  --retries R     run: rerun a case that failed at run time (exit 1, 3, a crash) up\n"
     "                  to R more times (default 0); bad input (exit 2) is never rerun\n"
     "  --launcher L    run: local (default: fork/exec here) or slurm (one job array, one\n"
@@ -151,6 +156,7 @@ enum {
     OPT_TIME_LIMIT,
     OPT_ARRAY_MAX,
     OPT_NO_WAIT,
+    OPT_NO_WIDEN,
 };
 
 static const struct option longopts[] = {
@@ -167,6 +173,7 @@ static const struct option longopts[] = {
     {"time-limit", required_argument, NULL, OPT_TIME_LIMIT},
     {"array-max", required_argument, NULL, OPT_ARRAY_MAX},
     {"no-wait", no_argument, NULL, OPT_NO_WAIT},
+    {"no-widen", no_argument, NULL, OPT_NO_WIDEN},
     {NULL, 0, NULL, 0},
 };
 
@@ -186,6 +193,14 @@ int main(int argc, char **argv)
     const char *env_delay = getenv("DFSPH_SWEEP_CLAIM_DELAY");
     if (env_delay)
         o.claim_delay = atof(env_delay);
+    o.widen_min_s = 60.0; /* a restart costs a checkpoint and a start-up: seconds at 2.5 mm */
+    const char *env_widen = getenv("DFSPH_SWEEP_WIDEN_MIN");
+    if (env_widen)
+        o.widen_min_s = atof(env_widen);
+    o.widen_step_s = 0.02; /* below it a thread more slows a step (launch_local.c, widening) */
+    const char *env_widen_step = getenv("DFSPH_SWEEP_WIDEN_STEP");
+    if (env_widen_step)
+        o.widen_step_s = atof(env_widen_step);
 
     const char *pos[3] = {NULL, NULL, NULL};
     int n_pos = 0;
@@ -248,6 +263,9 @@ int main(int argc, char **argv)
         case OPT_NO_WAIT:
             o.no_wait = 1;
             break;
+        case OPT_NO_WIDEN:
+            o.no_widen = 1;
+            break;
         case CLI_OPERAND:
             if (n_pos == 3)
                 return bad_usage("too many arguments", c.arg);
@@ -273,8 +291,8 @@ int main(int argc, char **argv)
         return bad_usage("too many arguments", pos[n_pos - 1]);
     if (!takes_preset && o.force)
         return bad_usage("--force is an option of init", NULL);
-    if (strcmp(cmd, "run") && (o.jobs || o.threads || o.retries))
-        return bad_usage("-j, --threads and --retries are options of run", NULL);
+    if (strcmp(cmd, "run") && (o.jobs || o.threads || o.retries || o.no_widen))
+        return bad_usage("-j, --threads, --retries and --no-widen are options of run", NULL);
     if (strcmp(cmd, "run") && o.launcher)
         return bad_usage("--launcher is an option of run", NULL);
     int slurm = o.launcher && strcmp(o.launcher, "slurm") == 0;

@@ -41,6 +41,10 @@ struct sweep_opts {
     int threads;         /* run: OpenMP threads per run; 0: default */
     int retries;         /* run: rerun a run-time failure up to this many times */
     double claim_delay;  /* run: seconds to hold each claim transaction (tests; DFSPH_SWEEP_CLAIM_DELAY) */
+    int no_widen;        /* run, local: never restart a run with more threads (launch_local.c, widening) */
+    double widen_min_s;  /* run, local: widen only a run with at least this many seconds left (default 60;
+                          * tests: DFSPH_SWEEP_WIDEN_MIN, 0: any run, without an estimate) */
+    double widen_step_s; /* and whose steps take at least this long (default 0.02; DFSPH_SWEEP_WIDEN_STEP) */
     const char *launcher;   /* run: "local" (default) or "slurm" (launch.h) */
     const char *partition;  /* slurm: sbatch --partition; NULL: the cluster's default */
     const char *time_limit; /* slurm: sbatch --time (Slurm's formats); NULL: none */

@@ -308,6 +308,8 @@ int run_status_read(const char *run_dir, struct run_status *st)
             st->end_time = strtod(val, NULL);
         else if (strcmp(line, "wall") == 0)
             st->wall = strtod(val, NULL);
+        else if (strcmp(line, "step") == 0)
+            st->step = strtoll(val, NULL, 10);
         else if (strcmp(line, "updated") == 0)
             st->updated = strtod(val, NULL);
         else if (strcmp(line, "message") == 0)

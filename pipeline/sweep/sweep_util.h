@@ -69,6 +69,7 @@ struct run_status {
     long pid;
     char host[256];
     double time, end_time, wall, updated;
+    long long step;
     char message[512];
 };
 int run_status_read(const char *run_dir, struct run_status *st);

@@ -351,8 +351,16 @@ static double time_left(const struct slot *s, double *step_s)
 static void maybe_widen(struct driver *dr)
 {
     struct local *lo = L_(dr);
-    if (dr->o->no_widen || dr->widen_id || !dr->claim_idle || sweep_stop_requests() || dr->db_failed ||
-        dr->launch_failed || lo->n_slot == 0)
+    if (dr->widen_id) {
+        for (int i = 0; i < lo->n_slot; i++)
+            if (lo->slot[i].widen)
+                return; /* still checkpointing */
+        /* reaped, and not claimed again here: another driver took it first */
+        free(dr->widen_id);
+        dr->widen_id = NULL;
+    }
+    if (dr->o->no_widen || !dr->claim_idle || sweep_stop_requests() || dr->db_failed || dr->launch_failed ||
+        lo->n_slot == 0)
         return;
     int used = 0;
     for (int i = 0; i < lo->n_slot; i++)

@@ -25,9 +25,10 @@
  * at once with the idle threads added. Only a run whose steps take widen_step_s
  * (20 ms) or more: a second thread costs each step 2-3 ms of (passive) barrier waits,
  * so it slows the short steps of a small run (docs/performance.md, "Widening": the
- * flume at 1 cm, 1.2 ms steps on one thread, 2.3 ms on two; at 2.5 mm 17.7 and 12.0). The same bits: a run's results depend neither
- * on its threads nor on a resume (docs/architecture.md). Its attempts count the
- * restart; the outcome line says "widen". --no-widen keeps the threads fixed.
+ * flume at 1 cm, 1.2 ms steps on one thread, 2.3 ms on two; at 2.5 mm 17.7 and 12.0).
+ * The same bits: a run's results depend neither on its threads nor on a resume
+ * (docs/architecture.md). Its attempts count the restart; the outcome line says
+ * "widen". --no-widen keeps the threads fixed.
  */
 #include <errno.h>
 #include <fcntl.h>

@@ -75,9 +75,7 @@ struct driver {
     int db_failed, launch_failed;
     int n_started, n_done, n_failed, n_interrupted, n_recovered;
     double last_recover;
-    int budget;     /* local: the threads of all runs at once (jobs x threads); widening fills it */
-    char *widen_id; /* local: the case stopped to resume with widen_threads threads (NULL: none) */
-    int widen_threads;
+    char *widen_id; /* local: the case stopped to resume with the idle threads (NULL: none) */
     char stem_dir[4200]; /* "": the study has no stem box; else RESULTS/<study>.stems */
     char stem_box[128];  /* "x0,x1,y0,y1" (table study_stem): both passed to every run */
 };

@@ -77,6 +77,16 @@ static char *solver_error(const char *log, long long from)
     return msg;
 }
 
+/* The threads of -j x --threads that no run of this driver holds (widening). */
+static int threads_idle(struct driver *dr)
+{
+    struct local *lo = L_(dr);
+    int used = 0;
+    for (int i = 0; i < lo->n_slot; i++)
+        used += lo->slot[i].threads;
+    return dr->jobs * dr->threads - used;
+}
+
 static void finish_slot(struct driver *dr, struct slot *s, int wstatus)
 {
     struct local *lo = L_(dr);
@@ -138,7 +148,7 @@ static void finish_slot(struct driver *dr, struct slot *s, int wstatus)
         char ts[16];
         stamp(ts, sizeof ts);
         printf("[%s] %-11s %-12s attempt %d  checkpointed%s  wall %.1f s: resumes with %d threads\n", ts, "widen",
-               s->id, s->attempt, t, wall, dr->widen_threads);
+               s->id, s->attempt, t, wall, s->threads + threads_idle(dr));
         fflush(stdout);
     } else {
         report_outcome(dr, s->id, s->attempt, outcome, how, wall, error, external);
@@ -180,12 +190,8 @@ static void start(struct driver *dr, struct claim *c)
     snprintf(log, sizeof log, "%s/solver.log", c->run_dir);
     int n_threads = dr->threads;
     if (dr->widen_id && strcmp(dr->widen_id, c->id) == 0) {
-        int used = 0;
-        for (int i = 0; i < lo->n_slot; i++)
-            used += lo->slot[i].threads;
-        n_threads = dr->widen_threads < dr->budget - used ? dr->widen_threads : dr->budget - used;
-        if (n_threads < dr->threads)
-            n_threads = dr->threads;
+        if (threads_idle(dr) > n_threads)
+            n_threads = threads_idle(dr);
         free(dr->widen_id);
         dr->widen_id = NULL;
     }
@@ -360,13 +366,9 @@ static void maybe_widen(struct driver *dr)
         free(dr->widen_id);
         dr->widen_id = NULL;
     }
+    int idle = threads_idle(dr);
     if (dr->o->no_widen || !dr->claim_idle || sweep_stop_requests() || dr->db_failed || dr->launch_failed ||
-        lo->n_slot == 0)
-        return;
-    int used = 0;
-    for (int i = 0; i < lo->n_slot; i++)
-        used += lo->slot[i].threads;
-    if (used >= dr->budget)
+        lo->n_slot == 0 || idle <= 0)
         return;
     int best = -1;
     double best_left = -1.0;
@@ -384,12 +386,11 @@ static void maybe_widen(struct driver *dr)
         return;
     s->widen = 1;
     dr->widen_id = xstrdup(s->id);
-    dr->widen_threads = s->threads + dr->budget - used;
     char ts[16];
     stamp(ts, sizeof ts);
     printf("[%s] %-11s %-12s attempt %d  nothing left to start, %d of %d threads idle: SIGTERM (it checkpoints)"
            ", ~%.0f s left\n",
-           ts, "widen", s->id, s->attempt, dr->budget - used, dr->budget, best_left);
+           ts, "widen", s->id, s->attempt, idle, dr->jobs * dr->threads, best_left);
     fflush(stdout);
 }
 

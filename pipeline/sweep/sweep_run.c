@@ -528,7 +528,6 @@ int sweep_run(const struct sweep_opts *o, const char *arg)
         dr.threads = o->threads ? o->threads : 1;
         dr.jobs = cores / dr.threads > 0 ? cores / dr.threads : 1;
     }
-    dr.budget = dr.jobs * dr.threads;
     install_handlers();
 
     struct tally t0;

@@ -25,7 +25,7 @@
 #   make reference-paper the 21 cases at the paper preset and their Table 2 (docs/reference/;
 #                        ~2.5 h on 2 cores: docs/reference/paper.txt)
 #   make reference-sweep `make sweep` (the paper preset) timed end to end from a fresh clone of HEAD,
-#                        build included (docs/reference/sweep_paper.txt; ~2.5 h; resumes with SWEEP_DIR)
+#                        build included (docs/reference/sweep_paper.txt; ~2.5-3.2 h; resumes with SWEEP_DIR)
 #   make reference-gci   I25, I25-H1, I25-H2 with a zone at the outlet at three levels (outlet at 5,
 #                        2.5, 1.25 mm): the outlet metrics' GCI (docs/reference/gci.csv)
 #   make refine-theta25  I25, I25-H0, I25-H2 at 1 cm and 5 mm, uniform and with a zone at half the

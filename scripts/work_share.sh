@@ -29,9 +29,12 @@ for dir in "$RESULTS"/work_share/dx10 "$RESULTS"/work_share/dx5 "$RESULTS"/fast_
         /^# u_c/ { split($0, a, "= "); split(a[3], b, ","); uc = b[1] }
         /^[0-9]/ { q1 = $4; q2 = $6; q5 = $8; um = $9 }
         /^mean/ { for (k = 1; k <= NF; k++) M[$k] = $(k + 1) }
+        /^slow film/ { film = "-"; if (match($0, /from t = [0-9.]+ s, mean over the run [0-9.]+/)) {
+            split(substr($0, RSTART, RLENGTH), a, " "); film = sprintf("%.1f %% from t = %s s", 100 * a[10], a[4]) } }
         END {
-            printf "| %s | %s | %s | %.1f %% / %.1f %% | %.1f %% / %.1f %% | %.1f %% / %.1f %% | %s |\n", run, dx, uc,
-                100 * M["quiet_c1"], 100 * q1, 100 * M["quiet_c2"], 100 * q2, 100 * M["quiet_c5"], 100 * q5, um >>rest
+            printf "| %s | %s | %s | %.1f %% / %.1f %% | %.1f %% / %.1f %% | %.1f %% / %.1f %% | %s | %s |\n", run, dx, uc,
+                100 * M["quiet_c1"], 100 * q1, 100 * M["quiet_c2"], 100 * q2, 100 * M["quiet_c5"], 100 * q5, um,
+                film >>rest
             printf "| %s | %s", run, dx >>zone
             split("0.05 0.10 0.20", R, " ")
             for (r = 1; r <= 3; r++) { f = M["near_r" R[r]];
@@ -45,10 +48,12 @@ done
     echo
     echo "I25-H2 to 5 s, merged leapfrog at cfl 1; shares of the fluid particles averaged over the snapshots"
     echo "after t = 0, and at the last one (tests/work_share.c: still = unyielded and slower than"
-    echo "c gamma_dot_c h; quiet = still with every fluid neighbour within 2h still)."
+    echo "c gamma_dot_c h; quiet = still with every fluid neighbour within 2h still; slow film = upstream of"
+    echo "the barrier's face less 0.40 m and slower than 0.05 m/s, once the 0.20 m behind it are: a 4:1 merge"
+    echo "would save 3/4 of its share)."
     echo
-    echo "| run | dx (m) | u_c at c = 1 (m/s) | quiet, c = 1: mean / at 5 s | quiet, c = 2 | quiet, c = 5 | median speed of the unyielded at 5 s (m/s) |"
-    echo "|---|---:|---:|---:|---:|---:|---:|"
+    echo "| run | dx (m) | u_c at c = 1 (m/s) | quiet, c = 1: mean / at 5 s | quiet, c = 2 | quiet, c = 5 | median speed of the unyielded at 5 s (m/s) | slow film behind the front: mean over the run |"
+    echo "|---|---:|---:|---:|---:|---:|---:|---:|"
     cat "$rows_rest"
     echo
     echo "Within R of the outlet's centre, mean over the snapshots after t = 0 (in brackets: the"

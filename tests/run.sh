@@ -550,14 +550,30 @@ t_work_share() {
     zone=$("$TESTBIN/work_share" "$OUT/ws_zone" | awk '$1 == "0.000" { print $10, $12 }') &&
         free=$("$TESTBIN/work_share" "$OUT/ws_free" | awk '$1 == "0.000" { print $10 }') || return 1
     echo "outlet zone at t = 0: within 5 cm and 20 cm: $zone (needs 0.0900 1.0000); free flow: $free (needs nan)"
-    [ "$zone" = "0.0900 1.0000" ] && [ "$free" = nan ]
+    [ "$zone" = "0.0900 1.0000" ] && [ "$free" = nan ] || return 1
+    # The slow film behind the front: a 40 x 10 block at 1 cm on x 1.00-1.40 m, half of it
+    # upstream of x_f = 1.60 - 0.40 m, at rest (2 ms of gravity: 2 cm/s at most) is a slow
+    # film from the first snapshot after t = 0 on, a share of 0.5 over the run's two
+    # snapshot times; moving at 0.1 m/s (above FILM_U) its band is not slow: no film
+    local film=(--dx 0.01 --until 0.002 --set output.interval=0.001 --set fluid.debris.x0=1.00
+                --set fluid.debris.x1=1.40 --set fluid.debris.y1=0.1)
+    solve flume --out "$OUT/ws_film" "${film[@]}" &&
+        solve flume --out "$OUT/ws_film_fast" "${film[@]}" --set fluid.debris.u0=0.1 || return 1
+    local rest fast
+    rest=$("$TESTBIN/work_share" "$OUT/ws_film" | sed -n 's/.*from t = \([0-9.]*\) s, mean over the run \([0-9.]*\) .*/\1 \2/p') &&
+        fast=$("$TESTBIN/work_share" "$OUT/ws_film_fast" | sed -n 's/.*mean over the run \([0-9.]*\) .*/\1/p') || return 1
+    echo "slow film behind the front: at rest from t, share $rest (needs 0.001 0.5000); moving: share $fast (needs 0.0000)"
+    [ "$rest" = "0.001 0.5000" ] && [ "$fast" = 0.0000 ]
 }
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 # The refinement zone (resolution.refine_*; sim.h, levels): the Newtonian Poiseuille
 # channel with its lower half at dx/2 against the closed form, and the tank at rest
 # with its left half at dx/2 (the uniform tests' tolerances); the flume at 1 cm with a zone the front crosses by 0.4 s: particles are
 # split, the mass (fluid + outflow) stays that of t = 0 to round-off, and 1 and 2
-# threads give the same bytes. Kill and resume: restart_refine.
+# threads give the same bytes. With resolution.refine_merge, a zone the front leaves by
+# 0.4 s (x 0.4-0.9 m): fine particles merge back behind it, the mass stays that of
+# t = 0 to round-off, 1 and 2 threads give the same bytes. Kill and resume:
+# restart_refine (with the merge, so with splits and merges).
 t_refine() {
     local rc=0 half=(--set resolution.refine_x0=0.0 --set resolution.refine_x1=0.012
                      --set resolution.refine_y0=-0.01 --set resolution.refine_y1=0.02)

@@ -21,9 +21,21 @@
  * opening under the solid named "barrier" (its x mid-point, half its bottom height
  * y0); none where the scene has no enabled barrier (a free flow).
  *
+ * The slow film behind the front: fluid upstream of x_f = x_b - FILM_GAP (x_b the
+ * upstream face of the solid named "barrier", enabled or not, so that the free flow
+ * is measured at the same place) and slower than FILM_U, counted from the first
+ * snapshot on which the band [x_f - FILM_BAND, x_f) holds fluid and the 99th
+ * percentile of its speeds is below FILM_U (the front has passed and left a film;
+ * counted from then on, as a merge would leave it coarse). Merged four to one
+ * (a 2x coarser lattice) it would cost a quarter: 3/4 of this share is the most that
+ * coarsening the film behind the front could take out of the particle-steps, with
+ * one time step for all. Its mean over the run counts the snapshots missing before
+ * the first one present (a run branched from a stem, solver/stem.h) as 0: the film
+ * is never slow before the front has passed (the latch).
+ *
  * Prints one row per snapshot (t, fluid count, the shares of still and quiet particles
- * for c = 1, 2, 5, the median speed of the unyielded particles and the shares near
- * the outlet), then the
+ * for c = 1, 2, 5, the median speed of the unyielded particles, the shares near
+ * the outlet and the share of the slow film), then the
  * shares averaged over the snapshots after t = 0 (the release, at rest before gravity
  * has acted, is not material that settled): with snapshots at a fixed interval and a
  * fixed time step, the share of particle-steps a deactivation with that criterion
@@ -39,6 +51,10 @@
 static const double factor[NF] = {1.0, 2.0, 5.0};
 #define NR 3
 static const double radius[NR] = {0.05, 0.10, 0.20};
+/* the slow film behind the front (header): m, m, m/s */
+#define FILM_GAP 0.40
+#define FILM_BAND 0.20
+#define FILM_U 0.05
 
 /* The outlet's centre, or -1 without an enabled barrier. */
 static int outlet_centre(const struct params *par, double *xc, double *yc)
@@ -47,6 +63,17 @@ static int outlet_centre(const struct params *par, double *xc, double *yc)
         if (par->solids[b].enabled && strcmp(par->solids[b].name, "barrier") == 0) {
             *xc = 0.5 * (par->solids[b].x0 + par->solids[b].x1);
             *yc = 0.5 * par->solids[b].y0;
+            return 0;
+        }
+    return -1;
+}
+
+/* The upstream face of the solid named "barrier", enabled or not; -1 without one. */
+static int barrier_x(const struct params *par, double *xb)
+{
+    for (int b = 0; b < par->n_solids; b++)
+        if (strcmp(par->solids[b].name, "barrier") == 0) {
+            *xb = par->solids[b].x0;
             return 0;
         }
     return -1;
@@ -63,7 +90,7 @@ static int cmp_dbl(const void *a, const void *b)
  * near the outlet. The neighbours within 2h come from the solver's own cell grid and
  * lists (neighbour.h; periodic in x where the scene is). */
 static void measure(const struct pfile *pf, double *still_share, double *quiet_share, double *u_med, double *near,
-                    int *n_fluid)
+                    int *n_fluid, int *band_slow, double *film)
 {
     const struct params *par = &pf->par;
     const struct rheology rheo = rheology_make(&par->rheo);
@@ -120,6 +147,23 @@ static void measure(const struct pfile *pf, double *still_share, double *quiet_s
         }
         near[r] = has_outlet && nf ? (double)n_near / nf : NAN;
     }
+    /* the slow film: whether the band behind x_f is slow (the 99th percentile of its
+     * speeds below FILM_U), and the share of slow fluid upstream of x_f */
+    double xb;
+    *band_slow = 0;
+    *film = NAN;
+    if (barrier_x(par, &xb) == 0) {
+        const double xf = xb - FILM_GAP;
+        int n_band = 0, n_film = 0;
+        for (int k = 0; k < nf; k++) {
+            if (fx[k] >= xf - FILM_BAND && fx[k] < xf)
+                slow[n_band++] = speed[k];
+            n_film += fx[k] < xf && speed[k] < FILM_U;
+        }
+        qsort(slow, (size_t)n_band, sizeof(double), cmp_dbl);
+        *band_slow = n_band > 0 && slow[(int)(0.99 * (n_band - 1))] < FILM_U;
+        *film = nf ? (double)n_film / nf : 0.0;
+    }
     *n_fluid = nf;
     nlist_free(&nl);
     grid_free(&g);
@@ -151,32 +195,44 @@ int main(int argc, char **argv)
         return 2;
     }
     qsort(names, (size_t)n, sizeof(char *), cmp_str);
-    double sum_still[NF] = {0}, sum_quiet[NF] = {0}, sum_near[NR] = {0};
-    int n_avg = 0;
+    double sum_still[NF] = {0}, sum_quiet[NF] = {0}, sum_near[NR] = {0}, sum_film = 0.0, t_last = 0.0, dt_out = 0.0;
+    double t_film = NAN;
+    int n_avg = 0, latched = 0, has_film = 0;
     printf("# t_s n_fluid still_c1 quiet_c1 still_c2 quiet_c2 still_c5 quiet_c5 u_median_unyielded_m_s near_r0.05 "
-           "near_r0.10 near_r0.20\n");
+           "near_r0.10 near_r0.20 film\n");
     for (int k = 0; k < n; k++) {
         char path[4200];
         snprintf(path, sizeof path, "%s/%s", argv[1], names[k]);
         struct pfile pf;
         pfile_read(path, &pf);
-        double still[NF], quiet[NF], umed, near[NR];
-        int nf;
-        measure(&pf, still, quiet, &umed, near, &nf);
+        double still[NF], quiet[NF], umed, near[NR], film;
+        int nf, band_slow;
+        measure(&pf, still, quiet, &umed, near, &nf, &band_slow, &film);
+        has_film = !isnan(film);
+        if (pf.t > 0.0 && band_slow && !latched) {
+            latched = 1;
+            t_film = pf.t;
+        }
+        if (!latched)
+            film = has_film ? 0.0 : NAN;
         printf("%.3f %d", pf.t, nf);
         for (int c = 0; c < NF; c++)
             printf(" %.4f %.4f", still[c], quiet[c]);
         printf(" %.3g", umed);
         for (int r = 0; r < NR; r++)
             printf(" %.4f", near[r]);
-        printf("\n");
+        printf(" %.4f\n", film);
         if (pf.t > 0.0) { /* the release is not counted in the mean */
             for (int c = 0; c < NF; c++)
                 sum_still[c] += still[c], sum_quiet[c] += quiet[c];
             for (int r = 0; r < NR; r++)
                 sum_near[r] += near[r];
             n_avg++;
+            if (has_film)
+                sum_film += film;
         }
+        t_last = pf.t;
+        dt_out = pf.par.output_interval;
         if (k == n - 1) {
             const struct rheology rheo = rheology_make(&pf.par.rheo);
             printf("# u_c = c gamma_dot_c h = %.3g, %.3g, %.3g m/s (gamma_dot_c %.3g 1/s, h %.4g m)\n",
@@ -194,5 +250,13 @@ int main(int argc, char **argv)
     for (int r = 0; r < NR; r++)
         printf(" near_r%.2f %.4f", radius[r], n_avg ? sum_near[r] / n_avg : 0.0);
     printf("\n");
+    /* over the run: the snapshot times in (0, t_last], those before the first present
+     * (a branched run) counted as 0 (header) */
+    const double n_run = dt_out > 0.0 ? floor(t_last / dt_out + 0.5) : 0.0;
+    if (has_film)
+        printf("slow film behind the front (x < barrier x0 - %.2f m, slower than %.2f m/s): from t = %.3f s, mean over "
+               "the run %.4f (%.0f snapshot times), a 4:1 merge saves at most %.4f of the particle-steps\n",
+               FILM_GAP, FILM_U, t_film, n_run > 0 ? sum_film / n_run : 0.0, n_run,
+               n_run > 0 ? 0.75 * sum_film / n_run : 0.0);
     return 0;
 }

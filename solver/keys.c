@@ -29,6 +29,11 @@ const struct key_spec config_keys[] = {
     {"resolution.refine_x1", KEY_REAL, NULL, U, U, NULL, "m", OPT, "refinement zone, right edge"},
     {"resolution.refine_y0", KEY_REAL, NULL, U, U, NULL, "m", OPT, "refinement zone, bottom edge"},
     {"resolution.refine_y1", KEY_REAL, NULL, U, U, NULL, "m", OPT, "refinement zone, top edge"},
+    {"resolution.refine_merge", KEY_BOOL, NULL, U, U, NULL, "", OPT,
+     "with a refinement zone: fine particles more than one coarse kernel support outside it merge back, those "
+     "in one cell of the coarse lattice into one particle with their mass and momentum (sim.h, levels); "
+     "absent: false, fine particles stay fine (an optional key, so that the configurations of runs made "
+     "before it stay the same text)"},
 
     {"time", KEY_GROUP, "", U, U, NULL, "", 0, "simulated time"},
     {"time.end", KEY_REAL, NULL, 0, 1e4, NULL, "s", POS | RUNCTL, "end time of the run"},

@@ -242,6 +242,11 @@ int params_from_cfg(const struct cfg *c, struct params *p, struct cfg_error *err
                     return cfg_fail(c, "resolution", err, "missing key '%s': a refinement zone needs all four "
                                     "of refine_x0, refine_x1, refine_y0, refine_y1", rk[k]);
         p->refine = have == 4;
+        if (cfg_bool(c, "resolution.refine_merge", &p->refine_merge))
+            p->refine_merge = 0;
+        if (p->refine_merge && !p->refine)
+            return cfg_fail(c, "resolution.refine_merge", err,
+                            "true needs a refinement zone (resolution.refine_x0, _x1, _y0, _y1)");
     }
     GET_REAL("time.end", p->t_end);
     GET_REAL("gravity.g", p->g);

@@ -74,6 +74,7 @@ struct params {
     /* the refinement zone (resolution.refine_*): inside it the particles have half the
      * spacing, a quarter of the mass and half the smoothing length (sim.h, levels) */
     int refine;                          /* 1: a zone is given */
+    int refine_merge;                    /* 1: fine particles that leave the zone merge back (sim.h) */
     double rz_x0, rz_x1, rz_y0, rz_y1;   /* m */
 
     /* time */

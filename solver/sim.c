@@ -223,6 +223,111 @@ static void split_entering(struct sim *s)
     s->moved.from = -1;
 }
 
+/* A fine particle of merge_leaving: its cell of the coarse lattice, and its index. */
+struct merge_cand {
+    int64_t cell;
+    int i;
+};
+
+static int cmp_merge_cand(const void *a, const void *b)
+{
+    const struct merge_cand *p = a, *q = b;
+    if (p->cell != q->cell)
+        return p->cell < q->cell ? -1 : 1;
+    return (p->i > q->i) - (p->i < q->i);
+}
+
+/* Merge the fine fluid particles that have left the refinement zone (struct levels,
+ * resolution.refine_merge). Serial, in (cell, index) order: the same bits on any
+ * number of threads. */
+static void merge_leaving(struct sim *s)
+{
+    struct particles *pt = &s->pt;
+    const struct params *par = &s->par;
+    if (!par->refine || !par->refine_merge)
+        return;
+    const double m_split = s->lv.m_split, out = s->lv.band;
+    const int g = pt->n_ghost, nf = pt->n_fluid;
+    int count = 0;
+    double farthest = INFINITY;
+    for (int i = g; i < pt->n; i++)
+        if (pt->m[i] < m_split) {
+            const double d = level_depth(&s->lv, pt->x[i], pt->y[i]);
+            if (d <= -out) {
+                count++;
+                farthest = fmin(farthest, d);
+            }
+        }
+    if (count < 2 || farthest > -(out + s->lv.split_depth))
+        return;
+    struct merge_cand *c = xmalloc((size_t)count * sizeof *c);
+    const int64_t ncx = (int64_t)ceil((par->dom_x1 - par->dom_x0) / par->dx) + 2;
+    int n = 0;
+    for (int i = g; i < pt->n; i++)
+        if (pt->m[i] < m_split && level_depth(&s->lv, pt->x[i], pt->y[i]) <= -out) {
+            const int64_t cx = (int64_t)floor((pt->x[i] - par->dom_x0) / par->dx) + 1;
+            const int64_t cy = (int64_t)floor((pt->y[i] - par->dom_y0) / par->dx) + 1;
+            c[n].cell = cy * ncx + cx;
+            c[n++].i = i;
+        }
+    qsort(c, (size_t)n, sizeof *c, cmp_merge_cand);
+    unsigned char *keep = xmalloc((size_t)nf);
+    memset(keep, 1, (size_t)nf);
+    int64_t merged = 0;
+    for (int a = 0; a < n;) {
+        int b = a + 1;
+        while (b < n && c[b].cell == c[a].cell)
+            b++;
+        if (b - a >= 2) {
+            const int i0 = c[a].i;
+            const double x0 = pt->x[i0], y0 = pt->y[i0];
+            double m = 0, mx = 0, my = 0, mu = 0, mv = 0, vol = 0, mfu = 0, mfv = 0, mfr = 0, meta = 0, mgd = 0;
+            for (int k = a; k < b; k++) {
+                const int i = c[k].i;
+                const double mi = pt->m[i];
+                m += mi;
+                mx += mi * grid_dx(&s->grid, pt->x[i] - x0);
+                my += mi * (pt->y[i] - y0);
+                mu += mi * pt->u[i];
+                mv += mi * pt->v[i];
+                vol += mi / pt->rho[i];
+                mfu += mi * pt->fu[i];
+                mfv += mi * pt->fv[i];
+                mfr += mi * pt->frho[i];
+                meta += mi * pt->eta[i];
+                mgd += mi * pt->gdot[i];
+                if (k > a)
+                    keep[i - g] = 0;
+            }
+            pt->m[i0] = m;
+            pt->x[i0] = x0 + mx / m;
+            pt->y[i0] = y0 + my / m;
+            pt->u[i0] = mu / m;
+            pt->v[i0] = mv / m;
+            pt->rho[i0] = m / vol;
+            pt->vol[i0] = vol;
+            pt->fu[i0] = mfu / m;
+            pt->fv[i0] = mfv / m;
+            pt->frho[i0] = mfr / m;
+            /* the viscous sub-step at the start of the next step reads the viscosities
+             * of the last evaluation (integrator.c, prepare_frozen) */
+            pt->eta[i0] = meta / m;
+            pt->gdot[i0] = mgd / m;
+            merged += b - a;
+        }
+        a = b;
+    }
+    free(c);
+    if (merged) {
+        particles_compact(pt, keep);
+        s->n_merged += merged;
+        s->lists_valid = 0;
+        s->state_version++;
+        s->moved.from = -1;
+    }
+    free(keep);
+}
+
 void sim_update_lists(struct sim *s, double margin)
 {
     struct particles *pt = &s->pt;
@@ -486,6 +591,7 @@ enum sim_status sim_step(struct sim *s, double t_stop)
     double t0 = wall_time();
     wrap_periodic(s);
     split_entering(s);
+    merge_leaving(s);
     if (s->par.wall_clamp)
         wall_clamp(s);
     remove_outflow(s);

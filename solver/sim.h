@@ -121,8 +121,20 @@ enum sim_status {
  * them are split, so that a batch, not each step, invalidates the neighbour lists and
  * everything cached at their positions (split one by one, the 5 mm flume rebuilt its
  * lists every 4 steps). The rule reads the positions alone: a resumed run splits
- * where the uninterrupted one did. Fine particles that leave the zone stay fine (no
- * merging). One time step for all: the fine level's.
+ * where the uninterrupted one did. Fine particles that leave the zone stay fine,
+ * unless resolution.refine_merge: then those more than lv.band outside it (where their
+ * h is the coarse one already: level_h_at) merge back, in batches as the splits (once
+ * the farthest is lv.split_depth beyond that), all of one cell of the coarse lattice
+ * (dx squares from the domain's corner) into one particle at their centre of mass,
+ * with their mass, momentum (the mass-weighted velocity), volume (density sum m /
+ * sum m/rho), the mass-weighted carried rates of the leapfrog (fu, fv, frho) and
+ * the mass-weighted viscosity and shear rate (the next viscous sub-step's); a
+ * cell with one of them keeps it fine. Mass is that of the parts to round-off,
+ * momentum likewise; a cell of two or three makes a coarse particle lighter than
+ * rho0 dx^2 (its level is still derived from its mass). In index order within each
+ * cell, the merged particle at the first one's index and id: the same bits on any
+ * number of threads, and read from the positions alone, so resumed runs merge where
+ * uninterrupted ones did. One time step for all: the fine level's.
  */
 struct levels {
     int n;                  /* 1: uniform (all level 0); 2: a refinement zone */
@@ -199,6 +211,7 @@ struct sim {
     int64_t n_ghost_rows;  /* ghost MLS rows recomputed after a wall clamp */
     int64_t n_ghost_partial; /* ghost updates done as such partial updates */
     int64_t n_split;       /* coarse fluid particles split on entering the refinement zone */
+    int64_t n_merged;      /* fine fluid particles merged back outside it (resolution.refine_merge) */
     double timer[TIMER_COUNT];
     double dt;             /* last time step, s */
     int dt_limit;          /* which limit set it (timestep.h) */

@@ -68,6 +68,7 @@ expect_error "refinement zone: a key missing" "resolution.refine_y1" "all four" 
 expect_error "refinement zone outside the domain" "key 'resolution.refine_x1'" "outside the domain" -- $base --out "$W/r31" "${RZ[@]}" --set resolution.refine_y1=0.2 --set resolution.refine_x1=1.9
 expect_error "refinement zone too narrow" "key 'resolution.refine_x1'" "three kernel supports" -- $base --out "$W/r32" "${RZ[@]}" --set resolution.refine_y1=0.2 --set resolution.refine_x1=1.45
 expect_error "refinement zone inside a solid" "key 'resolution.refine_x0'" "inside the solid 'bed'" -- $base --out "$W/r33" --set resolution.refine_x0=0.2 --set resolution.refine_x1=0.4 --set resolution.refine_y0=-0.05 --set resolution.refine_y1=0.0 --set resolution.h_over_dx=1.0 --dx 0.002
+expect_error "merging without a refinement zone" "key 'resolution.refine_merge'" "needs a refinement zone" -- $base --out "$W/r34" --set resolution.refine_merge=true
 expect_error "viscous_every without the merge" "key 'numerics.viscous_every'" "viscous_merge" -- $base --out "$W/r34" --set numerics.integrator=leapfrog_rkl2 --set numerics.viscous_every=2
 expect_error "bad command-line value" "--threads" -- $base --out "$W/r18" --threads 0
 expect_error "--stem-dir without --stem-box" "--stem-dir and --stem-box go together" -- $base --out "$W/r35" --stem-dir "$W/stems"

@@ -587,23 +587,33 @@ t_refine() {
         solve configs/flume.cfg --out "$OUT/refine_flume_$th" --dx 0.01 --until 0.4 --threads $th \
             $(integrator_opts leapfrog_merge) --set output.interval=0 $REFINE_FLUME || return 1
     done
-    local d="$OUT/refine_flume_1" splits
-    splits=$(awk '$1 == "splits" {print $2}' "$d/timing.txt")
-    if [ "${splits:-0}" -gt 0 ]; then echo "  flume: $splits coarse particles split on entering the zone  ok"
-    else echo "  flume: no particle split (timing.txt: ${splits:-none})  FAIL"; rc=1; fi
-    h5dump -m %.17g -d /mass/total -y -w 0 "$d/monitors.h5" | awk -F, '/^ *[0-9]/ {
-        for (i = 1; i <= NF; i++) if ($i ~ /[0-9]/) { v = $i + 0; if (n++ == 0) m0 = v; e = (v - m0) / m0; if (e < 0) e = -e; if (e > emax) emax = e } }
-        END { ok = n > 100 && emax <= 1e-12; printf "  flume: mass (fluid + outflow) over %d samples, max relative change %.2e (tolerance 1e-12)  %s\n", n, emax, ok ? "ok" : "FAIL"; exit !ok }' || rc=1
-    if h5diff -q "$OUT/refine_flume_1/final.h5" "$OUT/refine_flume_2/final.h5" /particles /particles; then
-        echo "  flume: final.h5 /particles identical for 1 and 2 threads  ok"
-    else
-        echo "  flume: final.h5 /particles differ between 1 and 2 threads  FAIL"; rc=1
-    fi
+    for th in 1 2; do
+        solve configs/flume.cfg --out "$OUT/refine_merge_$th" --dx 0.01 --until 0.4 --threads $th \
+            $(integrator_opts leapfrog_merge) --set output.interval=0 $REFINE_MERGE || return 1
+    done
+    local run key n
+    for run in refine_flume refine_merge; do
+        local d="$OUT/${run}_1"
+        for key in splits $([ $run = refine_merge ] && echo merged); do
+            n=$(awk -v k=$key '$1 == k {print $2}' "$d/timing.txt")
+            if [ "${n:-0}" -gt 0 ]; then echo "  $run: $key $n  ok"
+            else echo "  $run: $key ${n:-none} (timing.txt; needs > 0)  FAIL"; rc=1; fi
+        done
+        h5dump -m %.17g -d /mass/total -y -w 0 "$d/monitors.h5" | awk -F, -v run=$run '/^ *[0-9]/ {
+            for (i = 1; i <= NF; i++) if ($i ~ /[0-9]/) { v = $i + 0; if (n++ == 0) m0 = v; e = (v - m0) / m0; if (e < 0) e = -e; if (e > emax) emax = e } }
+            END { ok = n > 100 && emax <= 1e-12; printf "  %s: mass (fluid + outflow) over %d samples, max relative change %.2e (tolerance 1e-12)  %s\n", run, n, emax, ok ? "ok" : "FAIL"; exit !ok }' || rc=1
+        if h5diff -q "$OUT/${run}_1/final.h5" "$OUT/${run}_2/final.h5" /particles /particles; then
+            echo "  $run: final.h5 /particles identical for 1 and 2 threads  ok"
+        else
+            echo "  $run: final.h5 /particles differ between 1 and 2 threads  FAIL"; rc=1
+        fi
+    done
     return $rc
 }
 REFINE_FLUME="--set resolution.refine_x0=0.6 --set resolution.refine_x1=1.2 --set resolution.refine_y0=-0.05 --set resolution.refine_y1=0.2"
+REFINE_MERGE="--set resolution.refine_x0=0.4 --set resolution.refine_x1=0.9 --set resolution.refine_y0=-0.05 --set resolution.refine_y1=0.2 --set resolution.refine_merge=true"
 t_restart_refine() {
-    RESTART_INTEGRATOR=leapfrog_rkl2 RESTART_SET="$REFINE_FLUME" tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_refine" kill
+    RESTART_INTEGRATOR=leapfrog_rkl2 RESTART_SET="$REFINE_MERGE" tests/restart.sh "$BIN" "$TESTBIN" "$OUT/restart_refine" kill
 }
 
 t_post_uncertainty() { tests/post_uncertainty.sh "$BIN" "$OUT/post/uncertainty"; }

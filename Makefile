@@ -30,7 +30,10 @@
 #                        2.5, 1.25 mm): the outlet metrics' GCI (docs/reference/gci.csv)
 #   make refine-theta25  I25, I25-H0, I25-H2 at 1 cm and 5 mm, uniform and with a zone at half the
 #                        spacing around the dam (docs/reference/; ~45 min)
-#   make work-share      the shares of I25-H2's debris at rest and near the outlet, 1 cm and 5 mm
+#   make merge-theta25   the same zone runs at 1 cm and 5 mm without and with resolution.refine_merge
+#                        (docs/reference/; ~1 h)
+#   make work-share      the shares of I25-H2's debris at rest, near the outlet and in the slow film
+#                        behind the front, 1 cm and 5 mm
 #                        (reports/validation/; ~4 min)
 #   make chart           speed against accuracy, flume and Bingham dam break (reports/validation/)
 #   make sweep [PRESET=quick|paper]   the test program (configs/studies/test_program.cfg):
@@ -126,7 +129,7 @@ FUZZ_POST_OBJ := $(filter-out $(BUILD)/pipeline/post/post_main.o,$(POST_OBJ))
 REPLAY_BIN := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz_replay_%)
 REPLAY_OBJ := $(FUZZ_TARGETS:%=$(BUILD)/tests/fuzz/fuzz_%.o) $(BUILD)/tests/fuzz/replay.o $(BUILD)/tests/fuzz/common.o
 
-.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble acc-every chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper reference-sweep reference-gci refine-theta25 sweep post fuzz fuzz-build FORCE
+.PHONY: all deps test test-valgrind bench check-arch clean docs catalogue validate-poiseuille validate-slot validate-dambreak validate-flume validate-paper split-accuracy acc-ensemble acc-every chart stability-map work-share reference-theta25 reference-theta15-35 reference-paper reference-sweep reference-gci refine-theta25 merge-theta25 sweep post fuzz fuzz-build FORCE
 all: $(PROGRAMS) $(TEST_BIN) $(FAULTSHIM) $(REPLAY_BIN)
 
 deps:
@@ -276,6 +279,9 @@ reference-gci: all
 
 refine-theta25: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/refine_theta25.sh
+
+merge-theta25: all
+	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/merge_theta25.sh
 
 validate-dambreak: all
 	BIN=$(BIN) TESTBIN=$(BUILD)/tests ./scripts/validate_dambreak.sh

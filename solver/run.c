@@ -189,8 +189,9 @@ static void write_timing(const char *dir, const struct sim *s, double wall)
         int n_fine = 0; /* level 1 by its mass, as sim.h's levels derive it */
         for (int i = s->pt.n_ghost; i < s->pt.n; i++)
             n_fine += s->pt.m[i] < s->lv.m_split;
-        len += snprintf(buf + len, sizeof buf - (size_t)len, "splits %lld\nmerged %lld\nfluid_fine %d\n",
-                        (long long)s->n_split, (long long)s->n_merged, n_fine);
+        len += snprintf(buf + len, sizeof buf - (size_t)len,
+                        "splits %lld\nmerged %lld\nmerged_into %lld\nfluid_fine %d\n", (long long)s->n_split,
+                        (long long)s->n_merged, (long long)s->n_merge_groups, n_fine);
     }
     for (int i = 0; i < TIMER_COUNT && len > 0 && len < (int)sizeof buf; i++)
         len += snprintf(buf + len, sizeof buf - (size_t)len, "time_%s %.6f\n", names[i], s->timer[i]);

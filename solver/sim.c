@@ -314,6 +314,7 @@ static void merge_leaving(struct sim *s)
             pt->eta[i0] = meta / m;
             pt->gdot[i0] = mgd / m;
             merged += b - a;
+            s->n_merge_groups++;
         }
         a = b;
     }

@@ -212,6 +212,7 @@ struct sim {
     int64_t n_ghost_partial; /* ghost updates done as such partial updates */
     int64_t n_split;       /* coarse fluid particles split on entering the refinement zone */
     int64_t n_merged;      /* fine fluid particles merged back outside it (resolution.refine_merge) */
+    int64_t n_merge_groups; /* the particles they merged into */
     double timer[TIMER_COUNT];
     double dt;             /* last time step, s */
     int dt_limit;          /* which limit set it (timestep.h) */

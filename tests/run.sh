@@ -554,16 +554,17 @@ t_work_share() {
     # The slow film behind the front: a 40 x 10 block at 1 cm on x 1.00-1.40 m, half of it
     # upstream of x_f = 1.60 - 0.40 m, at rest (2 ms of gravity: 2 cm/s at most) is a slow
     # film from the first snapshot after t = 0 on, a share of 0.5 over the run's two
-    # snapshot times; moving at 0.1 m/s (above FILM_U) its band is not slow: no film
+    # snapshot times; moving at 0.1 m/s (above FILM_U) its band is never slow: no film, and
+    # no time from which one is counted (nan)
     local film=(--dx 0.01 --until 0.002 --set output.interval=0.001 --set fluid.debris.x0=1.00
                 --set fluid.debris.x1=1.40 --set fluid.debris.y1=0.1)
     solve flume --out "$OUT/ws_film" "${film[@]}" &&
         solve flume --out "$OUT/ws_film_fast" "${film[@]}" --set fluid.debris.u0=0.1 || return 1
     local rest fast
     rest=$("$TESTBIN/work_share" "$OUT/ws_film" | sed -n 's/.*from t = \([0-9.]*\) s, mean over the run \([0-9.]*\) .*/\1 \2/p') &&
-        fast=$("$TESTBIN/work_share" "$OUT/ws_film_fast" | sed -n 's/.*mean over the run \([0-9.]*\) .*/\1/p') || return 1
-    echo "slow film behind the front: at rest from t, share $rest (needs 0.001 0.5000); moving: share $fast (needs 0.0000)"
-    [ "$rest" = "0.001 0.5000" ] && [ "$fast" = 0.0000 ]
+        fast=$("$TESTBIN/work_share" "$OUT/ws_film_fast" | sed -n 's/.*from t = \([0-9.a-z]*\) s, mean over the run \([0-9.]*\) .*/\1 \2/p') || return 1
+    echo "slow film behind the front: at rest from t, share $rest (needs 0.001 0.5000); moving: $fast (needs nan 0.0000)"
+    [ "$rest" = "0.001 0.5000" ] && [ "$fast" = "nan 0.0000" ]
 }
 # dfsph-post --uncertainty: the bands from a table gci, scaled to each case's dx (tests/post_uncertainty.sh)
 # The refinement zone (resolution.refine_*; sim.h, levels): the Newtonian Poiseuille

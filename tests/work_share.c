@@ -56,27 +56,24 @@ static const double radius[NR] = {0.05, 0.10, 0.20};
 #define FILM_BAND 0.20
 #define FILM_U 0.05
 
+/* The solid named "barrier", enabled or not; NULL without one. */
+static const struct box *barrier(const struct params *par)
+{
+    for (int b = 0; b < par->n_solids; b++)
+        if (strcmp(par->solids[b].name, "barrier") == 0)
+            return &par->solids[b];
+    return NULL;
+}
+
 /* The outlet's centre, or -1 without an enabled barrier. */
 static int outlet_centre(const struct params *par, double *xc, double *yc)
 {
-    for (int b = 0; b < par->n_solids; b++)
-        if (par->solids[b].enabled && strcmp(par->solids[b].name, "barrier") == 0) {
-            *xc = 0.5 * (par->solids[b].x0 + par->solids[b].x1);
-            *yc = 0.5 * par->solids[b].y0;
-            return 0;
-        }
-    return -1;
-}
-
-/* The upstream face of the solid named "barrier", enabled or not; -1 without one. */
-static int barrier_x(const struct params *par, double *xb)
-{
-    for (int b = 0; b < par->n_solids; b++)
-        if (strcmp(par->solids[b].name, "barrier") == 0) {
-            *xb = par->solids[b].x0;
-            return 0;
-        }
-    return -1;
+    const struct box *b = barrier(par);
+    if (!b || !b->enabled)
+        return -1;
+    *xc = 0.5 * (b->x0 + b->x1);
+    *yc = 0.5 * b->y0;
+    return 0;
 }
 
 static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
@@ -137,7 +134,7 @@ static void measure(const struct pfile *pf, double *still_share, double *quiet_s
         still_share[c] = nf ? (double)n_still / nf : 0.0;
         quiet_share[c] = nf ? (double)n_quiet / nf : 0.0;
     }
-    double xo, yo;
+    double xo = 0.0, yo = 0.0;
     const int has_outlet = outlet_centre(par, &xo, &yo) == 0;
     for (int r = 0; r < NR; r++) {
         int n_near = 0;
@@ -149,11 +146,11 @@ static void measure(const struct pfile *pf, double *still_share, double *quiet_s
     }
     /* the slow film: whether the band behind x_f is slow (the 99th percentile of its
      * speeds below FILM_U), and the share of slow fluid upstream of x_f */
-    double xb;
+    const struct box *bar = barrier(par); /* its upstream face, enabled or not */
     *band_slow = 0;
     *film = NAN;
-    if (barrier_x(par, &xb) == 0) {
-        const double xf = xb - FILM_GAP;
+    if (bar) {
+        const double xf = bar->x0 - FILM_GAP;
         int n_band = 0, n_film = 0;
         for (int k = 0; k < nf; k++) {
             if (fx[k] >= xf - FILM_BAND && fx[k] < xf)
